@@ -1,0 +1,285 @@
+//! What `simulate` and `check` print: one report built from the core's results, rendered as
+//! text, JSON or CSV.
+
+use serde::Serialize;
+
+use super::args::Resolved;
+use crate::physics::{self, Assessment, Check, Descent, Outcome};
+
+/// One check as printed.
+#[derive(Debug, Clone, Serialize)]
+pub struct CheckRow {
+    /// `sinks`, `descent_time` or `subsidence`.
+    pub name: &'static str,
+    /// The design's value; null when it does not exist.
+    pub value: Option<f64>,
+    /// The limit.
+    pub limit: f64,
+    /// Signed margin, positive inside.
+    pub margin: Option<f64>,
+    /// Whether it passes.
+    pub pass: bool,
+    /// Unit of value, limit and margin.
+    pub unit: &'static str,
+}
+
+impl From<&Check> for CheckRow {
+    fn from(c: &Check) -> Self {
+        CheckRow {
+            name: c.kind.name(),
+            value: c.value,
+            limit: c.limit,
+            margin: c.margin,
+            pass: c.pass,
+            unit: c.kind.unit(),
+        }
+    }
+}
+
+/// The full result for one design.
+#[derive(Debug, Clone, Serialize)]
+pub struct Report {
+    /// Mission name.
+    pub mission: String,
+    /// Mission file, or `<embedded default>`.
+    pub mission_file: String,
+    /// Water depth, m.
+    pub depth_m: f64,
+    /// Sphere count.
+    pub spheres: u32,
+    /// Ballast, kg.
+    pub ballast_kg: f64,
+    /// Plate area, m².
+    pub plate_area_m2: f64,
+    /// Net weight in water, kg.
+    pub net_weight_kg: f64,
+    /// Net downward force, N.
+    pub net_force_n: f64,
+    /// Quadratic drag coefficient, N·s²/m².
+    pub drag_quadratic_n_s2_m2: f64,
+    /// Linear drag coefficient, N·s/m.
+    pub drag_linear_n_s_m: f64,
+    /// Terminal velocity, m/s (Appendix B).
+    pub terminal_velocity_m_s: Option<f64>,
+    /// Steady descent time, h (Eq. 11).
+    pub descent_time_h: Option<f64>,
+    /// Descent time simulated from rest, h.
+    pub simulated_descent_time_h: Option<f64>,
+    /// Velocity at touchdown, m/s.
+    pub landing_velocity_m_s: Option<f64>,
+    /// Subsidence, mm (Eq. 12).
+    pub subsidence_mm: Option<f64>,
+    /// How the simulated descent ended, in words.
+    pub outcome: String,
+    /// The three checks.
+    pub checks: Vec<CheckRow>,
+    /// Whether every check passes.
+    pub feasible: bool,
+    /// Reasons for care.
+    pub warnings: Vec<String>,
+    /// Integrator used for the simulated figures.
+    pub integrator: &'static str,
+}
+
+/// Assesses and simulates the resolved design.
+pub fn build(r: &Resolved, reference: bool, sample_interval_s: f64) -> (Report, Descent) {
+    let a = physics::assess(&r.mission, &r.design, r.depth_m);
+    let descent = if reference {
+        physics::simulate_reference(&r.mission, &r.design, r.depth_m, sample_interval_s)
+    } else {
+        physics::simulate(&r.mission, &r.design, r.depth_m, sample_interval_s)
+    };
+    (report(r, &a, &descent, reference), descent)
+}
+
+fn report(r: &Resolved, a: &Assessment, d: &Descent, reference: bool) -> Report {
+    let mut warnings: Vec<String> = a.warnings.iter().map(ToString::to_string).collect();
+    if !matches!(d.outcome, Outcome::Landed { .. }) {
+        warnings.push(format!("simulated descent: {}", d.outcome.describe()));
+    }
+    Report {
+        mission: r.mission.name.clone(),
+        mission_file: r.source.display_name(),
+        depth_m: r.depth_m,
+        spheres: r.design.spheres,
+        ballast_kg: r.design.ballast_kg,
+        plate_area_m2: r.design.plate_area_m2,
+        net_weight_kg: a.steady.net_weight_kg,
+        net_force_n: a.steady.net_force_n,
+        drag_quadratic_n_s2_m2: a.steady.drag.quadratic_n_s2_m2,
+        drag_linear_n_s_m: a.steady.drag.linear_n_s_m,
+        terminal_velocity_m_s: a.steady.terminal_velocity_m_s,
+        descent_time_h: a.steady.descent_time_h,
+        simulated_descent_time_h: d.outcome.landing_time_s().map(|t| t / 3600.0),
+        landing_velocity_m_s: d.outcome.landing_velocity_m_s(),
+        subsidence_mm: a.steady.subsidence_mm,
+        outcome: d.outcome.describe(),
+        checks: a.checks.iter().map(CheckRow::from).collect(),
+        feasible: a.feasible(),
+        warnings,
+        integrator: if reference {
+            "rk4-fixed-step"
+        } else {
+            "dormand-prince-5(4)"
+        },
+    }
+}
+
+fn opt(value: Option<f64>, decimals: usize, unit: &str) -> String {
+    match value {
+        Some(v) => format!("{v:.decimals$} {unit}"),
+        None => "—".to_string(),
+    }
+}
+
+/// Formats a signed margin with its sign.
+fn signed(value: Option<f64>, decimals: usize) -> String {
+    match value {
+        Some(v) => format!("{v:+.decimals$}"),
+        None => "—".to_string(),
+    }
+}
+
+/// The check lines, one per check, e.g. `✓ PASS  descent time   2.46 h <= 3.00 h   margin +0.54 h`.
+pub fn check_lines(checks: &[CheckRow]) -> Vec<String> {
+    checks
+        .iter()
+        .map(|c| {
+            let (mark, word) = if c.pass {
+                ("✓", "PASS")
+            } else {
+                ("✗", "FAIL")
+            };
+            let decimals = if c.name == "descent_time" { 2 } else { 1 };
+            let (label, relation) = match c.name {
+                "sinks" => ("net weight in water", ">"),
+                "descent_time" => ("descent time", "<="),
+                _ => ("subsidence", "<="),
+            };
+            format!(
+                "{mark} {word}  {label:<20} {:>10} {relation} {:<8} margin {} {}",
+                opt(c.value, decimals, c.unit),
+                format!("{:.decimals$} {}", c.limit, c.unit),
+                signed(c.margin, decimals),
+                c.unit
+            )
+        })
+        .collect()
+}
+
+/// One line summarising the checks: `READY: all 3 checks pass` or `NOT READY: 2 checks fail`.
+pub fn summary_line(checks: &[CheckRow]) -> String {
+    let failed = checks.iter().filter(|c| !c.pass).count();
+    match failed {
+        0 => format!("READY: all {} checks pass", checks.len()),
+        1 => "NOT READY: 1 check fails".to_string(),
+        n => format!("NOT READY: {n} checks fail"),
+    }
+}
+
+/// The text summary of `simulate`.
+pub fn text(r: &Report) -> String {
+    let mut out = String::new();
+    let mut line = |s: String| {
+        out.push_str(&s);
+        out.push('\n');
+    };
+    line(format!("Mission   {} ({})", r.mission, r.mission_file));
+    line(format!("Depth     {:.0} m", r.depth_m));
+    line(format!(
+        "Design    {} spheres, ballast {:.1} kg, plate {:.2} m²",
+        r.spheres, r.ballast_kg, r.plate_area_m2
+    ));
+    line(String::new());
+    line(format!(
+        "Net weight in water     {:.2} kg ({:.1} N down)",
+        r.net_weight_kg, r.net_force_n
+    ));
+    line(format!(
+        "Drag                    {:.1} N·s²/m² · v²  {:+.2} N·s/m · v",
+        r.drag_quadratic_n_s2_m2, r.drag_linear_n_s_m
+    ));
+    line(format!(
+        "Terminal velocity       {}",
+        opt(r.terminal_velocity_m_s, 3, "m/s")
+    ));
+    line(format!(
+        "Descent time (steady)   {}  (Eq. 11)",
+        opt(r.descent_time_h, 2, "h")
+    ));
+    line(format!(
+        "Descent time (from rest) {} ({})",
+        opt(r.simulated_descent_time_h, 2, "h"),
+        r.outcome
+    ));
+    line(format!(
+        "Landing velocity        {}",
+        opt(r.landing_velocity_m_s, 3, "m/s")
+    ));
+    line(format!(
+        "Subsidence              {}  (Eq. 12)",
+        opt(r.subsidence_mm, 1, "mm")
+    ));
+    line(String::new());
+    line("Checks".to_string());
+    for l in check_lines(&r.checks) {
+        line(format!("  {l}"));
+    }
+    line(summary_line(&r.checks));
+    for w in &r.warnings {
+        line(format!("warning: {w}"));
+    }
+    out
+}
+
+fn csv_opt(value: Option<f64>) -> String {
+    value.map_or_else(String::new, |v| v.to_string())
+}
+
+/// One-row CSV of the report's scalar figures and each check's margin and verdict.
+pub fn csv(r: &Report) -> Result<String, csv::Error> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut header: Vec<String> = [
+        "mission",
+        "depth_m",
+        "spheres",
+        "ballast_kg",
+        "plate_area_m2",
+        "net_weight_kg",
+        "net_force_n",
+        "terminal_velocity_m_s",
+        "descent_time_h",
+        "simulated_descent_time_h",
+        "landing_velocity_m_s",
+        "subsidence_mm",
+        "feasible",
+    ]
+    .iter()
+    .map(ToString::to_string)
+    .collect();
+    let mut row = vec![
+        r.mission.clone(),
+        r.depth_m.to_string(),
+        r.spheres.to_string(),
+        r.ballast_kg.to_string(),
+        r.plate_area_m2.to_string(),
+        r.net_weight_kg.to_string(),
+        r.net_force_n.to_string(),
+        csv_opt(r.terminal_velocity_m_s),
+        csv_opt(r.descent_time_h),
+        csv_opt(r.simulated_descent_time_h),
+        csv_opt(r.landing_velocity_m_s),
+        csv_opt(r.subsidence_mm),
+        r.feasible.to_string(),
+    ];
+    for c in &r.checks {
+        header.push(format!("{}_margin_{}", c.name, c.unit));
+        row.push(csv_opt(c.margin));
+        header.push(format!("{}_pass", c.name));
+        row.push(c.pass.to_string());
+    }
+    w.write_record(&header)?;
+    w.write_record(&row)?;
+    let bytes = w.into_inner().map_err(|e| e.into_error())?;
+    Ok(String::from_utf8_lossy(&bytes).into_owned())
+}

@@ -1,0 +1,92 @@
+//! `lander simulate`: assess a design and simulate its descent.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Args;
+
+use super::args::{DesignArgs, Format};
+use super::{CliError, EXIT_OK, output, print};
+use crate::fsutil::write_atomic;
+use crate::physics::Descent;
+
+/// Arguments of `simulate`.
+#[derive(Debug, Clone, Args)]
+pub struct SimulateArgs {
+    /// Mission and design.
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+    /// Write the descent series to this CSV file (t_s,depth_m,velocity_m_s).
+    #[arg(long, value_name = "FILE.csv")]
+    pub trace: Option<PathBuf>,
+    /// Seconds between trace samples (the touchdown is always the last row).
+    #[arg(long, value_name = "S", default_value_t = 1.0)]
+    pub trace_interval: f64,
+    /// Use the fixed-step RK4 reference integrator at the mission's step (0.02 s, the paper's
+    /// Simulink ode4) instead of the adaptive one. Slower; same answer to 1e-6.
+    #[arg(long)]
+    pub reference: bool,
+}
+
+impl SimulateArgs {
+    /// `simulate` on the embedded default mission with default options.
+    pub fn default_mission() -> Self {
+        SimulateArgs {
+            design: DesignArgs {
+                mission: None,
+                depth: None,
+                spheres: None,
+                ballast: None,
+                plate: None,
+            },
+            format: Format::Text,
+            trace: None,
+            trace_interval: 1.0,
+            reference: false,
+        }
+    }
+}
+
+/// The descent series as CSV (`t_s,depth_m,velocity_m_s`).
+pub fn trace_csv(descent: &Descent) -> Result<String, csv::Error> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(["t_s", "depth_m", "velocity_m_s"])?;
+    for s in &descent.samples {
+        w.write_record([
+            s.t_s.to_string(),
+            s.depth_m.to_string(),
+            s.velocity_m_s.to_string(),
+        ])?;
+    }
+    let bytes = w.into_inner().map_err(|e| e.into_error())?;
+    Ok(String::from_utf8_lossy(&bytes).into_owned())
+}
+
+/// Runs `simulate`.
+pub fn run(args: &SimulateArgs) -> Result<ExitCode, CliError> {
+    if !(args.trace_interval.is_finite() && args.trace_interval > 0.0) {
+        return Err(CliError::Usage(format!(
+            "--trace-interval = {}: must be a finite number of seconds > 0",
+            args.trace_interval
+        )));
+    }
+    let resolved = args.design.resolve()?;
+    let (report, descent) = output::build(&resolved, args.reference, args.trace_interval);
+    if let Some(path) = &args.trace {
+        let csv = trace_csv(&descent).map_err(|e| CliError::Output(e.to_string()))?;
+        write_atomic(path, csv.as_bytes()).map_err(CliError::Output)?;
+    }
+    let text = match args.format {
+        Format::Text => output::text(&report),
+        Format::Json => {
+            serde_json::to_string_pretty(&report).map_err(|e| CliError::Output(e.to_string()))?
+                + "\n"
+        }
+        Format::Csv => output::csv(&report).map_err(|e| CliError::Output(e.to_string()))?,
+    };
+    print(&text);
+    Ok(ExitCode::from(EXIT_OK))
+}

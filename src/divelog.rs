@@ -1,0 +1,241 @@
+//! Dive logs: time against depth from a real descent (CSV), used to overlay and judge the model.
+//!
+//! Format: optional `#` comment lines, then a header naming the time column with its unit
+//! (`time_min` or `time_s`) and `depth_m`, then one row per fix. Parsing is pure (text in).
+
+/// The shipped sea-trial log (paper Table 6), embedded so the default mission has it anywhere.
+pub const SEA_TRIAL_2021: &str = include_str!("../assets/logs/sea-trial-2021.csv");
+
+/// Logs built into the binary, by the path the embedded default mission names them with.
+pub const EMBEDDED_LOGS: &[(&str, &str)] = &[("../assets/logs/sea-trial-2021.csv", SEA_TRIAL_2021)];
+
+/// Fewest fixes a log must have.
+pub const MIN_POINTS: usize = 2;
+
+/// One fix of a dive log.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct LogPoint {
+    /// Time since release, s.
+    pub t_s: f64,
+    /// Depth, m.
+    pub depth_m: f64,
+}
+
+/// A parsed dive log.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DiveLog {
+    /// Name shown in outputs (the file name).
+    pub name: String,
+    /// Fixes in time order.
+    pub points: Vec<LogPoint>,
+}
+
+/// Why a log could not be read; each names the file, the line and the column where it applies.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{file}{}: {message}", line.map(|l| format!(":{l}")).unwrap_or_default())]
+pub struct LogError {
+    /// The file.
+    pub file: String,
+    /// 1-based line, where one applies.
+    pub line: Option<usize>,
+    /// What is wrong and what is allowed.
+    pub message: String,
+}
+
+/// Parses a dive log from CSV `text`; `file` names it in errors.
+pub fn parse(text: &str, file: &str) -> Result<DiveLog, LogError> {
+    let fail = |line: Option<usize>, message: String| LogError {
+        file: file.to_string(),
+        line,
+        message,
+    };
+    let mut rows = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l.trim()))
+        .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
+    let (header_line, header) = rows.next().ok_or_else(|| {
+        fail(
+            None,
+            "no header: expected `time_min,depth_m` or `time_s,depth_m`".into(),
+        )
+    })?;
+    let columns: Vec<&str> = header.split(',').map(str::trim).collect();
+    let mut time_col = None;
+    let mut depth_col = None;
+    let mut scale_s = 1.0;
+    for (i, c) in columns.iter().enumerate() {
+        match *c {
+            "time_min" => {
+                time_col = Some(i);
+                scale_s = 60.0;
+            }
+            "time_s" => time_col = Some(i),
+            "depth_m" => depth_col = Some(i),
+            other if other.starts_with("time") => {
+                return Err(fail(
+                    Some(header_line),
+                    format!(
+                        "column `{other}`: the time unit must be declared as `time_min` or `time_s`"
+                    ),
+                ));
+            }
+            other => {
+                return Err(fail(
+                    Some(header_line),
+                    format!(
+                        "unknown column `{other}`: allowed columns are time_min or time_s, and depth_m"
+                    ),
+                ));
+            }
+        }
+    }
+    let time_col = time_col.ok_or_else(|| {
+        fail(
+            Some(header_line),
+            "no time column: add `time_min` or `time_s` (the unit must be declared)".into(),
+        )
+    })?;
+    let depth_col =
+        depth_col.ok_or_else(|| fail(Some(header_line), "no `depth_m` column".into()))?;
+    let mut points: Vec<LogPoint> = Vec::new();
+    for (line, row) in rows {
+        let cells: Vec<&str> = row.split(',').map(str::trim).collect();
+        if cells.len() != columns.len() {
+            return Err(fail(
+                Some(line),
+                format!("{} fields, the header has {}", cells.len(), columns.len()),
+            ));
+        }
+        let number = |col: usize, name: &str| -> Result<f64, LogError> {
+            cells[col]
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| {
+                    fail(
+                        Some(line),
+                        format!("{name} = `{}` is not a finite number", cells[col]),
+                    )
+                })
+        };
+        let t = number(time_col, columns[time_col])?;
+        let depth_m = number(depth_col, "depth_m")?;
+        if t < 0.0 {
+            return Err(fail(
+                Some(line),
+                format!("{} = {t}: must be >= 0", columns[time_col]),
+            ));
+        }
+        if depth_m < 0.0 {
+            return Err(fail(
+                Some(line),
+                format!("depth_m = {depth_m}: must be >= 0 (depth is positive down)"),
+            ));
+        }
+        let t_s = t * scale_s;
+        if let Some(prev) = points.last() {
+            if t_s <= prev.t_s {
+                return Err(fail(
+                    Some(line),
+                    format!(
+                        "{} = {t}: times must increase (previous row is {})",
+                        columns[time_col],
+                        prev.t_s / scale_s
+                    ),
+                ));
+            }
+        }
+        points.push(LogPoint { t_s, depth_m });
+    }
+    if points.len() < MIN_POINTS {
+        return Err(fail(
+            None,
+            format!("{} fixes; a log needs at least {MIN_POINTS}", points.len()),
+        ));
+    }
+    Ok(DiveLog {
+        name: file.rsplit('/').next().unwrap_or(file).to_string(),
+        points,
+    })
+}
+
+/// Reads the logs a mission names: paths relative to the mission file's folder, or, for the
+/// embedded default, the logs built into the binary.
+pub fn load_for_mission(
+    mission: &crate::mission::Mission,
+    source: &crate::mission::load::Source,
+) -> Result<Vec<DiveLog>, LogError> {
+    mission
+        .site
+        .dive_logs
+        .iter()
+        .map(|rel| match &source.path {
+            None => EMBEDDED_LOGS
+                .iter()
+                .find(|(p, _)| p == rel)
+                .ok_or_else(|| LogError {
+                    file: rel.clone(),
+                    line: None,
+                    message: "the embedded default names a log that is not built in".into(),
+                })
+                .and_then(|(p, text)| parse(text, p)),
+            Some(mission_path) => {
+                let path = mission_path
+                    .parent()
+                    .unwrap_or(std::path::Path::new("."))
+                    .join(rel);
+                let shown = path.display().to_string();
+                let text = std::fs::read_to_string(&path).map_err(|e| LogError {
+                    file: shown.clone(),
+                    line: None,
+                    message: format!(
+                        "cannot read dive log named in {}: {e}",
+                        mission_path.display()
+                    ),
+                })?;
+                parse(&text, &shown)
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sea_trial_log_parses_in_seconds() {
+        let log = parse(SEA_TRIAL_2021, "sea-trial-2021.csv").expect("shipped log parses");
+        assert_eq!(log.points.len(), 12);
+        assert_eq!(
+            log.points[1],
+            LogPoint {
+                t_s: 120.0,
+                depth_m: 88.0
+            }
+        );
+        assert_eq!(log.points.last().map(|p| p.depth_m), Some(5133.0));
+    }
+
+    #[test]
+    fn bad_logs_name_the_line() {
+        let e = parse("time_min,depth_m\n0,0\n5,10\n4,20\n", "x.csv").unwrap_err();
+        assert_eq!(e.line, Some(4));
+        assert!(e.message.contains("increase"), "{e}");
+        let e = parse("time_min,depth_m\n0,0\n5,-1\n", "x.csv").unwrap_err();
+        assert!(e.message.contains("depth_m = -1"), "{e}");
+        let e = parse("time,depth_m\n0,0\n", "x.csv").unwrap_err();
+        assert!(e.message.contains("unit"), "{e}");
+        let e = parse("time_s,depth_m,temp_c\n0,0,1\n", "x.csv").unwrap_err();
+        assert!(e.message.contains("temp_c"), "{e}");
+        let e = parse("time_s,depth_m\n0,0\n", "x.csv").unwrap_err();
+        assert!(e.message.contains("at least"), "{e}");
+        let e = parse("# only a comment\n", "x.csv").unwrap_err();
+        assert!(e.message.contains("header"), "{e}");
+        assert_eq!(
+            e.to_string(),
+            "x.csv: no header: expected `time_min,depth_m` or `time_s,depth_m`"
+        );
+    }
+}

@@ -1,0 +1,10 @@
+//! lander: plan the free-fall descent of a deep-sea benthic lander.
+//!
+//! The core ([`mission`], [`physics`]) is pure; [`cli`] reads files, calls it and presents.
+
+pub mod cli;
+pub mod divelog;
+pub mod fsutil;
+pub mod mission;
+pub mod optimize;
+pub mod physics;

@@ -1,0 +1,166 @@
+//! Parsing a mission from TOML text, with every error tied to a line and column.
+
+use super::error::{FieldError, Location, MissionError};
+use super::schema::Mission;
+use super::validate;
+
+/// The shipped default mission (the paper's lander at the 2021 sea-trial site), built into the
+/// binary so `lander` works from any directory.
+pub const EMBEDDED_DEFAULT: &str = include_str!("../../missions/western-pacific-2021.toml");
+
+/// The name under which the embedded default is reported in messages.
+pub const EMBEDDED_NAME: &str = "<embedded default>";
+
+/// Converts a byte offset in `text` to a 1-based (line, column), counting columns in characters.
+pub fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let offset = offset.min(text.len());
+    let before = text.get(..offset).unwrap_or(text);
+    let line = before.matches('\n').count() + 1;
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    let column = before[line_start..].chars().count() + 1;
+    (line, column)
+}
+
+/// Finds the byte span of the value at a dotted key (`drag.plate_factor[1]` style) in TOML text.
+pub fn key_span(text: &str, key: &str) -> Option<std::ops::Range<usize>> {
+    let doc = toml_edit::Document::parse(text.to_string()).ok()?;
+    let mut item: &toml_edit::Item = doc.as_item();
+    let mut span = None;
+    for segment in key.split('.') {
+        let (name, index) = match segment.split_once('[') {
+            Some((n, rest)) => (n, rest.trim_end_matches(']').parse::<usize>().ok()),
+            None => (segment, None),
+        };
+        item = item.get(name)?;
+        span = item.span().or(span);
+        if let Some(i) = index {
+            let value = item.as_array()?.get(i)?;
+            span = value.span().or(span);
+            return span;
+        }
+    }
+    span
+}
+
+fn one_line(message: &str) -> String {
+    message
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
+/// Parses and validates a mission from TOML `text`; `file` names it in errors.
+pub fn parse(text: &str, file: &str) -> Result<Mission, MissionError> {
+    if text.trim().is_empty() {
+        return Err(MissionError::Parse {
+            location: Location {
+                file: file.to_string(),
+                line_column: None,
+            },
+            message: "the file is empty; a mission needs at least `schema = 1` and the tables \
+                      [lander], [drag], [subsidence], [environment], [site], [design], [limits], \
+                      [search], [simulation] (see missions/western-pacific-2021.toml)"
+                .to_string(),
+        });
+    }
+    let mission: Mission = toml::from_str(text).map_err(|e| MissionError::Parse {
+        location: Location {
+            file: file.to_string(),
+            line_column: e.span().map(|s| line_column(text, s.start)),
+        },
+        message: one_line(e.message()),
+    })?;
+    validate::mission(&mission).map_err(|e| locate(e, text, file))?;
+    Ok(mission)
+}
+
+/// Ties a field error to the place of its key in `text`.
+pub fn locate(e: FieldError, text: &str, file: &str) -> MissionError {
+    MissionError::Invalid {
+        location: Location {
+            file: file.to_string(),
+            line_column: key_span(text, &e.key).map(|s| line_column(text, s.start)),
+        },
+        key: e.key,
+        value: e.value,
+        allowed: e.allowed,
+    }
+}
+
+/// The embedded default mission.
+pub fn embedded() -> Mission {
+    // The embedded file is checked by a unit test; a failure here is a build defect, not input.
+    parse(EMBEDDED_DEFAULT, EMBEDDED_NAME).expect("the embedded default mission is valid")
+}
+
+/// Where a mission came from: its text and the name used for it in messages and on save.
+#[derive(Debug, Clone)]
+pub struct Source {
+    /// The file path, or `None` for the embedded default.
+    pub path: Option<std::path::PathBuf>,
+    /// The TOML text as read.
+    pub text: String,
+}
+
+impl Source {
+    /// The name used in messages.
+    pub fn display_name(&self) -> String {
+        match &self.path {
+            Some(p) => p.display().to_string(),
+            None => EMBEDDED_NAME.to_string(),
+        }
+    }
+}
+
+/// Reads a mission file's text (I/O is kept here, outside the pure core), refusing folders and
+/// files that are not UTF-8 text.
+pub fn read(path: &std::path::Path) -> Result<Source, MissionError> {
+    let file = path.display().to_string();
+    let read_err = |reason: String| MissionError::Read {
+        file: file.clone(),
+        reason,
+    };
+    if path.is_dir() {
+        return Err(read_err(
+            "is a folder, not a mission file (give a .toml file)".to_string(),
+        ));
+    }
+    let bytes = std::fs::read(path).map_err(|e| {
+        read_err(match e.kind() {
+            std::io::ErrorKind::NotFound => "no such file".to_string(),
+            std::io::ErrorKind::PermissionDenied => "permission denied".to_string(),
+            _ => format!("cannot read: {e}"),
+        })
+    })?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let offset = e.utf8_error().valid_up_to();
+        MissionError::Parse {
+            location: Location {
+                file: file.clone(),
+                line_column: None,
+            },
+            message: format!(
+                "not UTF-8 text (invalid byte at offset {offset}); a mission file is TOML text"
+            ),
+        }
+    })?;
+    Ok(Source {
+        path: Some(path.to_path_buf()),
+        text,
+    })
+}
+
+/// Loads a mission: the file at `path`, or the embedded default when `None`.
+pub fn load(path: Option<&std::path::Path>) -> Result<(Mission, Source), MissionError> {
+    let source = match path {
+        Some(p) => read(p)?,
+        None => Source {
+            path: None,
+            text: EMBEDDED_DEFAULT.to_string(),
+        },
+    };
+    let mission = parse(&source.text, &source.display_name())?;
+    Ok((mission, source))
+}

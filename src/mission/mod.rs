@@ -1,0 +1,40 @@
+//! Mission files: schema, validation with precise errors, the embedded default.
+//!
+//! Pure apart from [`load::read`]/[`load::load`], which read a file's text.
+
+pub mod error;
+pub mod load;
+pub mod save;
+pub mod schema;
+pub mod validate;
+
+pub use error::{FieldError, Location, MissionError};
+pub use load::{embedded, load, parse};
+pub use schema::{Design, Mission};
+
+impl Mission {
+    /// A 64-bit FNV-1a fingerprint of every model parameter that changes a prediction or the
+    /// optimisation (everything but the name, the site's name, the design and the optimiser's
+    /// settings), as 16 hex digits. Files derived from a mission carry it as provenance.
+    pub fn model_fingerprint(&self) -> String {
+        let model = serde_json::json!({
+            "lander": self.lander,
+            "drag": self.drag,
+            "subsidence": self.subsidence,
+            "environment": self.environment,
+            "depth_m": self.site.depth_m,
+            "limits": self.limits,
+            "search": {
+                "spheres": [self.search.spheres_min, self.search.spheres_max],
+                "ballast_kg": [self.search.ballast_min_kg, self.search.ballast_max_kg],
+                "plate_area_m2": [self.search.plate_area_min_m2, self.search.plate_area_max_m2],
+            },
+        });
+        let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+        for byte in model.to_string().bytes() {
+            hash ^= u64::from(byte);
+            hash = hash.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+        format!("{hash:016x}")
+    }
+}

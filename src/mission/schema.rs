@@ -1,0 +1,174 @@
+//! The mission file's schema: every model constant, the site, the design, the limits and the
+//! search space. Field names carry their unit; the shipped file documents each constant's source.
+
+use serde::{Deserialize, Serialize};
+
+/// The schema version this program reads and writes.
+pub const SCHEMA_VERSION: u32 = 1;
+
+/// A whole mission: the lander's model, where it goes, what it carries and what is acceptable.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Mission {
+    /// Schema version of the file (`schema = 1`).
+    pub schema: u32,
+    /// Human-readable mission name, shown in every output.
+    pub name: String,
+    /// Masses and buoyancies of the lander.
+    pub lander: LanderSpec,
+    /// Hydrodynamic drag model.
+    pub drag: DragSpec,
+    /// Empirical subsidence law.
+    pub subsidence: SubsidenceSpec,
+    /// Gravity and water.
+    pub environment: Environment,
+    /// The drop site.
+    pub site: Site,
+    /// The configuration to assess.
+    pub design: Design,
+    /// Constraint limits (paper Eq. 14-16).
+    pub limits: Limits,
+    /// Decision space and optimiser settings (paper Sec. 5).
+    pub search: SearchSpace,
+    /// Integrator settings.
+    pub simulation: SimulationSpec,
+}
+
+/// Masses and buoyancies of the lander (paper Sec. 2.1, Table 3, Appendix B).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LanderSpec {
+    /// Frame mass without the weight stack, kg.
+    pub frame_mass_kg: f64,
+    /// Net buoyancy of the frame without the weight stack, kg of lift (weight in water −85 kg).
+    pub frame_net_buoyancy_kg: f64,
+    /// Net buoyancy of one flotation sphere, kg of lift.
+    pub sphere_buoyancy_kg: f64,
+    /// Density of the weight-stack material, kg/m³.
+    pub ballast_density_kg_m3: f64,
+    /// Added mass in heave, kg (Table 3).
+    pub added_mass_kg: f64,
+}
+
+/// Drag model: the lander's drag scaled by the plate factor plus each sphere's (Eq. 6, 7, 9, 10).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DragSpec {
+    /// Quadratic drag coefficient of the lander, N·s²/m² (Eq. 6).
+    pub lander_quadratic_n_s2_m2: f64,
+    /// Linear drag coefficient of the lander, N·s/m (Eq. 6).
+    pub lander_linear_n_s_m: f64,
+    /// Quadratic drag coefficient of one sphere, N·s²/m² (Eq. 7).
+    pub sphere_quadratic_n_s2_m2: f64,
+    /// Linear drag coefficient of one sphere, N·s/m (Eq. 7).
+    pub sphere_linear_n_s_m: f64,
+    /// Plate factor polynomial `[c0, c1, c2]`, f(A) = c0 + c1·A + c2·A², A in m² (Eq. 9, 10).
+    pub plate_factor: [f64; 3],
+    /// Smallest plate area the plate-factor fit covers, m².
+    pub plate_fit_min_m2: f64,
+    /// Largest plate area the plate-factor fit covers, m².
+    pub plate_fit_max_m2: f64,
+    /// Scale on every drag term, dimensionless (1 = the paper's model; calibration changes it).
+    pub scale: f64,
+}
+
+/// Subsidence law D = slope·v + intercept (Eq. 12).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SubsidenceSpec {
+    /// Slope, mm per m/s of landing speed.
+    pub slope_mm_per_m_s: f64,
+    /// Intercept, mm.
+    pub intercept_mm: f64,
+}
+
+/// Gravity and water properties.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Environment {
+    /// Gravitational acceleration, m/s².
+    pub gravity_m_s2: f64,
+    /// Water density, kg/m³.
+    pub water_density_kg_m3: f64,
+}
+
+/// The drop site.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Site {
+    /// Site name or position.
+    pub name: String,
+    /// Water depth, m.
+    pub depth_m: f64,
+    /// Dive logs from this site (CSV, `time_min`/`time_s` and `depth_m`), paths relative to the
+    /// mission file's folder; overlaid on the predicted descent.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub dive_logs: Vec<String>,
+}
+
+/// A configuration of the lander: the three decision variables of the paper (Eq. 13).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Design {
+    /// Number of flotation spheres.
+    pub spheres: u32,
+    /// Mass of the weight stack (ballast), kg.
+    pub ballast_kg: f64,
+    /// Bottom area of the weight stack (plate), m².
+    pub plate_area_m2: f64,
+}
+
+/// Constraint limits (Eq. 15, 16).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Limits {
+    /// Longest acceptable descent, h.
+    pub max_descent_time_h: f64,
+    /// Deepest acceptable subsidence, mm.
+    pub max_subsidence_mm: f64,
+}
+
+/// Decision space and optimiser settings (Sec. 5, Appendix B).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SearchSpace {
+    /// Fewest spheres.
+    pub spheres_min: u32,
+    /// Most spheres.
+    pub spheres_max: u32,
+    /// Lightest ballast, kg.
+    pub ballast_min_kg: f64,
+    /// Heaviest ballast, kg.
+    pub ballast_max_kg: f64,
+    /// Smallest plate, m².
+    pub plate_area_min_m2: f64,
+    /// Largest plate, m².
+    pub plate_area_max_m2: f64,
+    /// NSGA-II population size.
+    pub population: usize,
+    /// NSGA-II evaluation budget.
+    pub evaluations: usize,
+    /// Random seed of the optimiser.
+    pub seed: u64,
+}
+
+/// Integrator settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationSpec {
+    /// Fixed step of the reference RK4 integrator, s (Simulink ode4 at 0.02 s, Sec. 4).
+    pub reference_step_s: f64,
+    /// Relative tolerance of the adaptive integrator, dimensionless.
+    pub tolerance: f64,
+    /// Longest descent simulated before giving up, h.
+    pub max_time_h: f64,
+}
+
+impl SearchSpace {
+    /// Whether `design` lies inside the decision space.
+    pub fn contains(&self, design: &Design) -> bool {
+        (self.spheres_min..=self.spheres_max).contains(&design.spheres)
+            && (self.ballast_min_kg..=self.ballast_max_kg).contains(&design.ballast_kg)
+            && (self.plate_area_min_m2..=self.plate_area_max_m2).contains(&design.plate_area_m2)
+    }
+}

@@ -1,0 +1,205 @@
+//! The steady-state assessment of a design: terminal velocity, descent time, subsidence and the
+//! paper's three constraint checks (Eq. 14-16) with signed margins.
+
+use super::descent::{descent_time_h, terminal_velocity_m_s};
+use super::lander::{self, DragCoefficients};
+use crate::mission::{Design, Mission};
+
+/// Which constraint a check is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CheckKind {
+    /// Net weight in water is positive (Eq. 14).
+    Sinks,
+    /// Steady descent time within the limit (Eq. 15).
+    DescentTime,
+    /// Subsidence within the limit (Eq. 16).
+    Subsidence,
+}
+
+impl CheckKind {
+    /// Name used in JSON and CSV.
+    pub fn name(self) -> &'static str {
+        match self {
+            CheckKind::Sinks => "sinks",
+            CheckKind::DescentTime => "descent_time",
+            CheckKind::Subsidence => "subsidence",
+        }
+    }
+
+    /// Unit of the value, limit and margin.
+    pub fn unit(self) -> &'static str {
+        match self {
+            CheckKind::Sinks => "kg",
+            CheckKind::DescentTime => "h",
+            CheckKind::Subsidence => "mm",
+        }
+    }
+}
+
+/// One constraint check. The margin is signed: positive passes, negative fails.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Check {
+    /// Which constraint.
+    pub kind: CheckKind,
+    /// The design's value (net weight in water in kg, time in h, subsidence in mm); `None` when
+    /// it does not exist (a lander that floats has no descent time).
+    pub value: Option<f64>,
+    /// The limit: 0 kg (sinks: value must exceed it), max time h, max subsidence mm.
+    pub limit: f64,
+    /// Signed distance to the limit in the value's unit, positive inside.
+    pub margin: Option<f64>,
+    /// Whether the check passes.
+    pub pass: bool,
+}
+
+/// A reason to treat a result with care, not a failure.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Warning {
+    /// The plate area lies outside the range the plate-factor fit covers (Eq. 9).
+    PlateOutsideFit {
+        /// The design's plate area, m².
+        plate_area_m2: f64,
+        /// Fit range, m².
+        min_m2: f64,
+        /// Fit range, m².
+        max_m2: f64,
+    },
+    /// The design lies outside the mission's search space.
+    OutsideSearchSpace,
+}
+
+impl std::fmt::Display for Warning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Warning::PlateOutsideFit {
+                plate_area_m2,
+                min_m2,
+                max_m2,
+            } => write!(
+                f,
+                "plate area {plate_area_m2} m² is outside the drag fit's range {min_m2}-{max_m2} m² \
+                 (Eq. 9): the drag is extrapolated"
+            ),
+            Warning::OutsideSearchSpace => {
+                write!(f, "design is outside the mission's search space")
+            }
+        }
+    }
+}
+
+/// Steady-state figures of a design, computed without allocation (the optimiser's inner loop).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Steady {
+    /// Net weight in water, kg (positive sinks).
+    pub net_weight_kg: f64,
+    /// Net downward force, N.
+    pub net_force_n: f64,
+    /// Drag coefficients.
+    pub drag: DragCoefficients,
+    /// Terminal velocity, m/s (Appendix B), `None` if it does not sink.
+    pub terminal_velocity_m_s: Option<f64>,
+    /// Steady descent time, h (Eq. 11).
+    pub descent_time_h: Option<f64>,
+    /// Subsidence depth, mm (Eq. 12).
+    pub subsidence_mm: Option<f64>,
+}
+
+/// Subsidence D = slope·v + intercept, mm, v in m/s (Eq. 12).
+pub fn subsidence_mm(mission: &Mission, velocity_m_s: f64) -> f64 {
+    mission.subsidence.slope_mm_per_m_s * velocity_m_s + mission.subsidence.intercept_mm
+}
+
+/// Steady figures of `design` at water depth `depth_m`.
+pub fn steady(mission: &Mission, design: &Design, depth_m: f64) -> Steady {
+    let net_weight_kg = lander::net_weight_kg(mission, design);
+    let net_force_n = net_weight_kg * mission.environment.gravity_m_s2;
+    let drag = lander::drag_coefficients(mission, design);
+    let v = terminal_velocity_m_s(net_force_n, drag.quadratic_n_s2_m2);
+    Steady {
+        net_weight_kg,
+        net_force_n,
+        drag,
+        terminal_velocity_m_s: v,
+        descent_time_h: v.map(|v| descent_time_h(depth_m, v)),
+        subsidence_mm: v.map(|v| subsidence_mm(mission, v)),
+    }
+}
+
+/// A design assessed against the mission's limits.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Assessment {
+    /// The design.
+    pub design: Design,
+    /// The water depth used, m.
+    pub depth_m: f64,
+    /// The steady figures.
+    pub steady: Steady,
+    /// Sinks, descent time, subsidence, in that order.
+    pub checks: [Check; 3],
+    /// Reasons for care.
+    pub warnings: Vec<Warning>,
+}
+
+impl Assessment {
+    /// Whether every check passes.
+    pub fn feasible(&self) -> bool {
+        self.checks.iter().all(|c| c.pass)
+    }
+
+    /// How many checks fail.
+    pub fn failures(&self) -> usize {
+        self.checks.iter().filter(|c| !c.pass).count()
+    }
+}
+
+fn upper_check(kind: CheckKind, value: Option<f64>, limit: f64) -> Check {
+    let margin = value.map(|v| limit - v);
+    Check {
+        kind,
+        value,
+        limit,
+        margin,
+        pass: margin.is_some_and(|m| m >= 0.0),
+    }
+}
+
+/// Assesses `design` at `depth_m`: steady figures, the three checks and the warnings.
+pub fn assess(mission: &Mission, design: &Design, depth_m: f64) -> Assessment {
+    let steady = steady(mission, design, depth_m);
+    let sinks = Check {
+        kind: CheckKind::Sinks,
+        value: Some(steady.net_weight_kg),
+        limit: 0.0,
+        margin: Some(steady.net_weight_kg),
+        pass: steady.net_weight_kg > 0.0,
+    };
+    let time = upper_check(
+        CheckKind::DescentTime,
+        steady.descent_time_h,
+        mission.limits.max_descent_time_h,
+    );
+    let sub = upper_check(
+        CheckKind::Subsidence,
+        steady.subsidence_mm,
+        mission.limits.max_subsidence_mm,
+    );
+    let mut warnings = Vec::new();
+    if !lander::plate_area_in_fit(mission, design.plate_area_m2) {
+        warnings.push(Warning::PlateOutsideFit {
+            plate_area_m2: design.plate_area_m2,
+            min_m2: mission.drag.plate_fit_min_m2,
+            max_m2: mission.drag.plate_fit_max_m2,
+        });
+    }
+    if !mission.search.contains(design) {
+        warnings.push(Warning::OutsideSearchSpace);
+    }
+    Assessment {
+        design: *design,
+        depth_m,
+        steady,
+        checks: [sinks, time, sub],
+        warnings,
+    }
+}
