@@ -191,35 +191,40 @@ pub fn text(r: &Report) -> String {
         r.spheres, r.ballast_kg, r.plate_area_m2
     ));
     line(String::new());
-    line(format!(
-        "Net weight in water     {:.2} kg ({:.1} N down)",
-        r.net_weight_kg, r.net_force_n
-    ));
-    line(format!(
-        "Drag                    {:.1} N·s²/m² · v²  {:+.2} N·s/m · v",
-        r.drag_quadratic_n_s2_m2, r.drag_linear_n_s_m
-    ));
-    line(format!(
-        "Terminal velocity       {}",
-        opt(r.terminal_velocity_m_s, 3, "m/s")
-    ));
-    line(format!(
-        "Descent time (steady)   {}  (Eq. 11)",
-        opt(r.descent_time_h, 2, "h")
-    ));
-    line(format!(
-        "Descent time (from rest) {} ({})",
-        opt(r.simulated_descent_time_h, 2, "h"),
-        r.outcome
-    ));
-    line(format!(
-        "Landing velocity        {}",
-        opt(r.landing_velocity_m_s, 3, "m/s")
-    ));
-    line(format!(
-        "Subsidence              {}  (Eq. 12)",
-        opt(r.subsidence_mm, 1, "mm")
-    ));
+    let rows = [
+        (
+            "Net weight in water",
+            format!("{:.2} kg ({:.1} N down)", r.net_weight_kg, r.net_force_n),
+        ),
+        (
+            "Drag",
+            format!(
+                "{:.1} N·s²/m² · v²  {:+.2} N·s/m · v",
+                r.drag_quadratic_n_s2_m2, r.drag_linear_n_s_m
+            ),
+        ),
+        ("Terminal velocity", opt(r.terminal_velocity_m_s, 3, "m/s")),
+        (
+            "Descent time (steady)",
+            format!("{}  (Eq. 11)", opt(r.descent_time_h, 2, "h")),
+        ),
+        (
+            "Descent time (from rest)",
+            format!(
+                "{}  ({})",
+                opt(r.simulated_descent_time_h, 2, "h"),
+                r.outcome
+            ),
+        ),
+        ("Landing velocity", opt(r.landing_velocity_m_s, 3, "m/s")),
+        (
+            "Subsidence",
+            format!("{}  (Eq. 12)", opt(r.subsidence_mm, 1, "mm")),
+        ),
+    ];
+    for (label, value) in rows {
+        line(format!("{label:<26}{value}"));
+    }
     line(String::new());
     line("Checks".to_string());
     for l in check_lines(&r.checks) {

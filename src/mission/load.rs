@@ -164,3 +164,36 @@ pub fn load(path: Option<&std::path::Path>) -> Result<(Mission, Source), Mission
     let mission = parse(&source.text, &source.display_name())?;
     Ok((mission, source))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn embedded_default_is_valid_and_is_the_sea_trial() {
+        let m = parse(EMBEDDED_DEFAULT, EMBEDDED_NAME).expect("valid");
+        assert_eq!(m.site.depth_m, 5133.0);
+        assert_eq!(m.design.spheres, 5);
+        assert_eq!(m.site.dive_logs.len(), 1);
+    }
+
+    #[test]
+    fn line_column_counts_from_one_in_characters() {
+        let text = "a = 1\nbé = 2\n";
+        assert_eq!(line_column(text, 0), (1, 1));
+        assert_eq!(line_column(text, 6), (2, 1));
+        assert_eq!(
+            line_column(text, text.find('=').map_or(0, |i| i + 8)),
+            (2, 4)
+        );
+    }
+
+    #[test]
+    fn key_span_finds_nested_keys_and_array_items() {
+        let span = key_span(EMBEDDED_DEFAULT, "drag.plate_factor[2]").expect("found");
+        assert_eq!(&EMBEDDED_DEFAULT[span], "14.29");
+        let span = key_span(EMBEDDED_DEFAULT, "design.spheres").expect("found");
+        assert_eq!(&EMBEDDED_DEFAULT[span], "5");
+        assert!(key_span(EMBEDDED_DEFAULT, "design.nothing").is_none());
+    }
+}
