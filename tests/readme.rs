@@ -31,3 +31,16 @@ fn readme_simulate_capture_matches_the_command() {
         + "\n";
     assert_eq!(got, expected);
 }
+
+#[test]
+fn readme_sweep_capture_matches_the_command() {
+    let (code, out, _) = common::run(&[
+        "sweep", "--x", "ballast", "--y", "spheres", "--steps", "8,3",
+    ]);
+    assert_eq!(code, 0);
+    let expected = readme_block(
+        "Western Pacific 2021: sweep of ballast_kg × spheres",
+        "21 of 24 cells",
+    );
+    assert_eq!(out, expected);
+}

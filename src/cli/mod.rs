@@ -4,6 +4,7 @@ pub mod args;
 pub mod check;
 pub mod output;
 pub mod simulate;
+pub mod sweep;
 
 use std::process::ExitCode;
 
@@ -50,6 +51,8 @@ pub enum Command {
     Simulate(simulate::SimulateArgs),
     /// Print the constraint checks; exit 0 if all pass, 1 if any fails, 2 on bad input.
     Check(check::CheckArgs),
+    /// Map descent time and subsidence over two design variables (paper Figures 5 and 6).
+    Sweep(sweep::SweepArgs),
 }
 
 /// Runs the parsed command line and returns the process exit code.
@@ -57,6 +60,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
     match cli.command {
         Some(Command::Simulate(a)) => simulate::run(&a),
         Some(Command::Check(a)) => check::run(&a),
+        Some(Command::Sweep(a)) => sweep::run(&a),
         None => simulate::run(&simulate::SimulateArgs::default_mission()),
     }
 }
