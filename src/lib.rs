@@ -8,3 +8,4 @@ pub mod fsutil;
 pub mod mission;
 pub mod optimize;
 pub mod physics;
+pub mod tui;

@@ -4,6 +4,7 @@ pub mod args;
 pub mod check;
 pub mod output;
 pub mod simulate;
+pub mod tui;
 
 use std::process::ExitCode;
 
@@ -34,7 +35,8 @@ pub enum CliError {
 
 /// Plan the free-fall descent of a deep-sea benthic lander.
 ///
-/// Without a subcommand, assesses the embedded default mission's design.
+/// Without a subcommand, opens the planner (`tui`) on the embedded default mission; when
+/// standard output is not a terminal, prints what `simulate` prints instead.
 #[derive(Debug, Parser)]
 #[command(name = "lander", version, about, long_about = None)]
 pub struct Cli {
@@ -50,6 +52,9 @@ pub enum Command {
     Simulate(simulate::SimulateArgs),
     /// Print the constraint checks; exit 0 if all pass, 1 if any fails, 2 on bad input.
     Check(check::CheckArgs),
+    /// Open the deck-side planner, a terminal UI: edit the design, see the descent and the
+    /// checks, pick from the Pareto set, save.
+    Tui(tui::TuiArgs),
 }
 
 /// Runs the parsed command line and returns the process exit code.
@@ -57,7 +62,8 @@ pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
     match cli.command {
         Some(Command::Simulate(a)) => simulate::run(&a),
         Some(Command::Check(a)) => check::run(&a),
-        None => simulate::run(&simulate::SimulateArgs::default_mission()),
+        Some(Command::Tui(a)) => tui::run(&a),
+        None => tui::run_default(),
     }
 }
 

@@ -1,0 +1,110 @@
+//! `lander tui [MISSION]` (and `lander` with no subcommand): open the planner's terminal UI.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Args, ValueEnum};
+use ratatui::symbols::Marker;
+
+use super::{CliError, EXIT_OK};
+use crate::mission;
+use crate::tui::{App, Options};
+
+/// Chart marker, for fonts without Braille.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
+pub enum MarkerArg {
+    /// Braille dots (2×4 per cell, the finest).
+    #[default]
+    Braille,
+    /// One dot per cell.
+    Dot,
+    /// One full block per cell.
+    Block,
+    /// Half blocks (1×2 per cell).
+    Halfblock,
+}
+
+impl From<MarkerArg> for Marker {
+    fn from(m: MarkerArg) -> Self {
+        match m {
+            MarkerArg::Braille => Marker::Braille,
+            MarkerArg::Dot => Marker::Dot,
+            MarkerArg::Block => Marker::Block,
+            MarkerArg::Halfblock => Marker::HalfBlock,
+        }
+    }
+}
+
+/// Arguments of `tui`.
+#[derive(Debug, Clone, Args, Default)]
+pub struct TuiArgs {
+    /// Mission file (TOML). Omitted: the embedded default (the paper's lander at the 2021
+    /// western-Pacific sea-trial site).
+    #[arg(value_name = "MISSION")]
+    pub mission: Option<PathBuf>,
+    /// No colours at all (also when the NO_COLOR environment variable is set and not empty).
+    #[arg(long)]
+    pub no_color: bool,
+    /// Marker for the charts.
+    #[arg(long, value_enum, default_value_t = MarkerArg::Braille)]
+    pub marker: MarkerArg,
+}
+
+/// Whether colours are allowed: not with `--no-color`, nor with a non-empty `NO_COLOR`
+/// (<https://no-color.org>).
+pub fn colors_allowed(no_color_flag: bool, no_color_env: Option<&std::ffi::OsStr>) -> bool {
+    !no_color_flag && no_color_env.is_none_or(|v| v.is_empty())
+}
+
+/// Loads the mission and its dive logs into a planner (no terminal involved).
+pub fn build_app(args: &TuiArgs) -> Result<App, CliError> {
+    let (mission, source) = mission::load(args.mission.as_deref())?;
+    let logs = crate::divelog::load_for_mission(&mission, &source).map_err(|e| e.to_string());
+    let options = Options {
+        marker: args.marker.into(),
+        color: colors_allowed(args.no_color, std::env::var_os("NO_COLOR").as_deref()),
+    };
+    // The shipped Pareto set is plugged in here, once the optimiser provides it, with
+    // `app.set_pareto(points, depth_m)`. Until then the panel says there is none.
+    Ok(App::new(mission, source, logs, options))
+}
+
+/// Runs `tui`: needs a terminal on standard output.
+pub fn run(args: &TuiArgs) -> Result<ExitCode, CliError> {
+    if !std::io::stdout().is_terminal() {
+        return Err(CliError::Usage(
+            "standard output is not a terminal: `lander tui` needs one; use `lander simulate` for text output"
+                .to_string(),
+        ));
+    }
+    let mut app = build_app(args)?;
+    crate::tui::run_terminal(&mut app).map_err(|e| CliError::Output(e.to_string()))?;
+    Ok(ExitCode::from(EXIT_OK))
+}
+
+/// `lander` with no subcommand: the planner on the embedded default in a terminal; otherwise
+/// (scripts, pipes) what `lander simulate` prints, and a one-line hint on standard error.
+pub fn run_default() -> Result<ExitCode, CliError> {
+    if std::io::stdout().is_terminal() {
+        return run(&TuiArgs::default());
+    }
+    let code = super::simulate::run(&super::simulate::SimulateArgs::default_mission())?;
+    eprintln!(
+        "hint: run `lander` in a terminal for the interactive planner; `lander --help` lists the commands"
+    );
+    Ok(code)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn no_color_rules() {
+        assert!(colors_allowed(false, None));
+        assert!(colors_allowed(false, Some(std::ffi::OsStr::new(""))));
+        assert!(!colors_allowed(false, Some(std::ffi::OsStr::new("1"))));
+        assert!(!colors_allowed(true, None));
+    }
+}

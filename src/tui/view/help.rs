@@ -1,0 +1,106 @@
+//! The help overlay, generated from the binding table so it lists exactly what the keys do.
+
+use ratatui::Frame;
+use ratatui::layout::{Constraint, Layout, Rect};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Clear, Paragraph};
+
+use crate::tui::app::{Field, Step, trim_number};
+use crate::tui::keys::{self, HELP_WIDTH, LABEL_WIDTH, Scope};
+use crate::tui::theme::Theme;
+
+/// The overlay's lines, one group per scope: heading, then `keys  help` rows.
+pub fn groups(theme: Theme) -> Vec<Vec<Line<'static>>> {
+    Scope::ALL
+        .iter()
+        .map(|&scope| {
+            let mut lines = vec![Line::from(Span::styled(scope.heading(), theme.title()))];
+            for b in keys::in_scope(scope) {
+                lines.push(Line::from(vec![
+                    Span::styled(format!(" {:<LABEL_WIDTH$}", b.label), theme.key()),
+                    Span::raw(format!(" {:<HELP_WIDTH$}", b.help)),
+                ]));
+            }
+            lines
+        })
+        .collect()
+}
+
+/// The step sizes, from the same table the keys use.
+pub fn steps_line() -> String {
+    let parts: Vec<String> = Field::ALL
+        .iter()
+        .map(|&f| {
+            format!(
+                "{} {} {}",
+                f.label().to_lowercase(),
+                trim_number(f.step(Step::Normal), 0, 3),
+                f.unit()
+            )
+            .trim_end()
+            .to_string()
+        })
+        .collect();
+    format!("one step: {}", parts.join(", "))
+}
+
+/// Draws the help overlay over `area`, in two columns.
+pub fn render(frame: &mut Frame, area: Rect, theme: Theme) {
+    let groups = groups(theme);
+    // Split the groups, in order, into two columns of nearly equal height.
+    let height = |gs: &[Vec<Line>]| -> usize {
+        gs.iter().map(|g| g.len()).sum::<usize>() + gs.len().saturating_sub(1)
+    };
+    let split = (0..=groups.len())
+        .min_by_key(|&k| height(&groups[..k]).max(height(&groups[k..])))
+        .unwrap_or(0);
+    let column = |gs: &[Vec<Line<'static>>]| -> Vec<Line<'static>> {
+        let mut out = Vec::new();
+        for g in gs {
+            if !out.is_empty() {
+                out.push(Line::from(""));
+            }
+            out.extend(g.iter().cloned());
+        }
+        out
+    };
+    let left = column(&groups[..split]);
+    let right = column(&groups[split..]);
+    let rows = left.len().max(right.len()) + 2;
+    let rect = super::centered(area, area.width, u16::try_from(rows).unwrap_or(u16::MAX));
+    frame.render_widget(Clear, rect);
+    let block = super::pane(" Help · keys ", true, theme).title_bottom(
+        Line::from(Span::styled(format!(" {} ", steps_line()), theme.dim())).centered(),
+    );
+    let inner = block.inner(rect);
+    frame.render_widget(block, rect);
+    let [l, r] =
+        Layout::horizontal([Constraint::Ratio(1, 2), Constraint::Ratio(1, 2)]).areas(inner);
+    frame.render_widget(Paragraph::new(left), l);
+    frame.render_widget(Paragraph::new(right), r);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn steps_line_states_the_steps() {
+        assert_eq!(
+            steps_line(),
+            "one step: depth 10 m, spheres 1, ballast 1 kg, plate 0.01 m²"
+        );
+    }
+
+    #[test]
+    fn every_binding_is_listed() {
+        let text: String = groups(Theme::new(false))
+            .iter()
+            .flatten()
+            .map(|l| l.to_string() + "\n")
+            .collect();
+        for b in keys::BINDINGS {
+            assert!(text.contains(b.help), "{} missing", b.help);
+        }
+    }
+}

@@ -1,0 +1,472 @@
+//! The planner driven by keys through its real event loop on a `TestBackend`: snapshots of the
+//! screens, behaviour by keys, saving, quitting, and rendering at every small size.
+
+use std::io;
+
+use lander::cli::tui::{MarkerArg, TuiArgs, build_app};
+use lander::mission::{self, Design};
+use lander::optimize::ParetoPoint;
+use lander::physics;
+use lander::tui::app::{ChartMode, Mode};
+use lander::tui::{self, App};
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+use ratatui::buffer::Buffer;
+use ratatui::crossterm::event::{Event, KeyCode, KeyEvent, KeyModifiers};
+use ratatui::style::Color;
+
+/// The planner on the embedded default, without colour and without a Pareto set.
+fn app() -> App {
+    let args = TuiArgs {
+        no_color: true,
+        ..TuiArgs::default()
+    };
+    build_app(&args).expect("embedded default loads")
+}
+
+/// A small Pareto set built from real steady evaluations (Eq. 11, 12) of feasible designs:
+/// every feasible design is non-dominated here, since T and D both depend on v only.
+fn fixture_set(depth_m: f64) -> Vec<ParetoPoint> {
+    let m = mission::embedded();
+    let mut out = Vec::new();
+    for (spheres, ballast_kg, plate_area_m2) in [
+        (6, 560.0, 1.2),
+        (6, 500.0, 1.0),
+        (5, 420.0, 1.1),
+        (5, 392.0, 0.96),
+        (5, 450.0, 0.9),
+        (4, 380.0, 1.0),
+        (4, 430.0, 0.85),
+        (4, 520.0, 0.8),
+    ] {
+        let design = Design {
+            spheres,
+            ballast_kg,
+            plate_area_m2,
+        };
+        let a = physics::assess(&m, &design, depth_m);
+        if !a.feasible() {
+            continue;
+        }
+        let s = a.steady;
+        out.push(ParetoPoint {
+            design,
+            terminal_velocity_m_s: s.terminal_velocity_m_s.expect("sinks"),
+            descent_time_h: s.descent_time_h.expect("sinks"),
+            subsidence_mm: s.subsidence_mm.expect("sinks"),
+        });
+    }
+    assert!(out.len() >= 5, "fixture keeps most designs: {}", out.len());
+    out
+}
+
+fn app_with_set() -> App {
+    let mut a = app();
+    a.set_pareto(fixture_set(5133.0), 5133.0);
+    a
+}
+
+fn key(code: KeyCode) -> io::Result<Event> {
+    Ok(Event::Key(KeyEvent::new(code, KeyModifiers::NONE)))
+}
+
+fn chars(s: &str) -> Vec<io::Result<Event>> {
+    s.chars().map(|c| key(KeyCode::Char(c))).collect()
+}
+
+fn ctrl_c() -> io::Result<Event> {
+    Ok(Event::Key(KeyEvent::new(
+        KeyCode::Char('c'),
+        KeyModifiers::CONTROL,
+    )))
+}
+
+/// Runs the real event loop on a `width`×`height` test terminal with `events`; returns the
+/// final screen.
+fn drive(app: &mut App, width: u16, height: u16, events: Vec<io::Result<Event>>) -> Buffer {
+    let mut terminal = Terminal::new(TestBackend::new(width, height)).expect("test terminal");
+    tui::run(&mut terminal, app, events).expect("the loop runs");
+    terminal.backend().buffer().clone()
+}
+
+/// The screen as text, one line per row, trailing blanks kept so the layout is visible.
+fn text(buf: &Buffer) -> String {
+    let area = buf.area;
+    let mut out = String::new();
+    for y in 0..area.height {
+        let mut line = String::new();
+        for x in 0..area.width {
+            line.push_str(buf[(x, y)].symbol());
+        }
+        out.push_str(line.trim_end());
+        out.push('\n');
+    }
+    out
+}
+
+#[test]
+fn snapshot_main_80x24() {
+    let mut a = app_with_set();
+    let screen = text(&drive(&mut a, 80, 24, vec![]));
+    assert!(screen.contains("READY"), "{screen}");
+    insta::assert_snapshot!("main_80x24", screen);
+}
+
+#[test]
+fn snapshot_main_80x24_without_pareto_set() {
+    let mut a = app();
+    let screen = text(&drive(&mut a, 80, 24, vec![]));
+    assert!(screen.contains("no Pareto set yet"), "{screen}");
+    insta::assert_snapshot!("main_80x24_no_pareto", screen);
+}
+
+#[test]
+fn snapshot_main_120x40_both_charts() {
+    let mut a = app_with_set();
+    let screen = text(&drive(&mut a, 120, 40, chars("c")));
+    assert_eq!(a.chart, ChartMode::Velocity);
+    let screen2 = text(&drive(&mut a, 120, 40, chars("c")));
+    assert_eq!(a.chart, ChartMode::Both);
+    assert!(screen.contains("Velocity vs time"), "{screen}");
+    assert!(screen2.contains("Velocity vs time") && screen2.contains("Depth vs time"));
+    insta::assert_snapshot!("main_120x40_both", screen2);
+}
+
+#[test]
+fn snapshot_main_120x40() {
+    let mut a = app_with_set();
+    let screen = text(&drive(&mut a, 120, 40, vec![]));
+    insta::assert_snapshot!("main_120x40", screen);
+}
+
+#[test]
+fn snapshot_help_overlay() {
+    let mut a = app_with_set();
+    let screen = text(&drive(&mut a, 80, 24, chars("?")));
+    assert_eq!(a.mode, Mode::Help);
+    // Generated from the binding table: every binding's help text is on the screen.
+    for b in lander::tui::keys::BINDINGS {
+        assert!(screen.contains(b.help), "help lacks {:?}\n{screen}", b.help);
+    }
+    insta::assert_snapshot!("help_80x24", screen);
+    // Any key of the help scope closes it.
+    drive(&mut a, 80, 24, vec![key(KeyCode::Esc)]);
+    assert_eq!(a.mode, Mode::Normal);
+}
+
+#[test]
+fn snapshot_too_small() {
+    let mut a = app();
+    let screen = text(&drive(&mut a, 79, 24, vec![]));
+    assert!(
+        screen.contains("terminal too small (need 80×24)"),
+        "{screen}"
+    );
+    let screen = text(&drive(&mut a, 60, 20, vec![]));
+    insta::assert_snapshot!("too_small_60x20", screen);
+}
+
+#[test]
+fn snapshot_failing_checks() {
+    let mut a = app();
+    // Spheres 5 → 7: the lander floats, so it never lands: every check fails.
+    let mut keys = chars("j");
+    keys.extend(chars("ll"));
+    let screen = text(&drive(&mut a, 80, 24, keys));
+    assert_eq!(a.mission.design.spheres, 7);
+    assert_eq!(a.derived.assessment.failures(), 3);
+    assert!(screen.contains("3 CHECKS FAIL"), "{screen}");
+    assert!(screen.contains("✗ FAIL sinks"), "{screen}");
+    assert!(screen.contains("! search"), "spheres flagged: {screen}");
+    insta::assert_snapshot!("failing_checks_80x24", screen);
+}
+
+#[test]
+fn changing_spheres_5_to_4_updates_checks_and_curve() {
+    let mut a = app();
+    let before = text(&drive(&mut a, 80, 24, vec![]));
+    let t5 = a.derived.descent.outcome.landing_time_s().expect("lands");
+    let series5 = a.derived.depth_series.clone();
+    assert!(before.contains("2.46 ≤ 3.00 h"), "{before}");
+    let after = text(&drive(&mut a, 80, 24, chars("jh")));
+    assert_eq!(a.mission.design.spheres, 4);
+    let t4 = a.derived.descent.outcome.landing_time_s().expect("lands");
+    assert!(t4 < t5 - 60.0, "lands sooner: {t4} vs {t5}");
+    assert_ne!(series5, a.derived.depth_series, "the curve follows");
+    let want = a.derived.assessment.checks[1].value.expect("time");
+    assert!(
+        after.contains(&format!("{want:.2} ≤ 3.00 h")),
+        "the time check follows ({want:.2}):\n{after}"
+    );
+    assert!(
+        after.contains(&format!("lands {:.0} min", t4 / 60.0)),
+        "{after}"
+    );
+    assert!(after.contains("* unsaved"), "{after}");
+    assert_ne!(before, after);
+}
+
+#[test]
+fn typed_value_is_validated_and_not_applied_when_invalid() {
+    let mut a = app();
+    let mut keys = chars("jj");
+    keys.push(key(KeyCode::Enter));
+    keys.extend(chars("-3"));
+    keys.push(key(KeyCode::Enter));
+    let screen = text(&drive(&mut a, 80, 24, keys));
+    assert_eq!(a.mission.design.ballast_kg, 392.0, "not applied");
+    assert!(
+        screen.contains("ballast_kg = -3: must be a finite number in (0, 100000] kg"),
+        "{screen}"
+    );
+    let mut keys = vec![key(KeyCode::Backspace), key(KeyCode::Backspace)];
+    keys.extend(chars("600"));
+    keys.push(key(KeyCode::Enter));
+    let screen = text(&drive(&mut a, 80, 24, keys));
+    assert_eq!(a.mission.design.ballast_kg, 600.0);
+    assert!(screen.contains("> Ballast  600.0 kg ! search"), "{screen}");
+    assert!(
+        a.derived.notes[0].contains("outside the search space 370–580 kg"),
+        "allowed but flagged: {:?}",
+        a.derived.notes
+    );
+}
+
+#[test]
+fn enter_on_a_pareto_point_loads_it() {
+    let mut a = app_with_set();
+    let set = a.pareto.clone().expect("set");
+    let last = set.points.last().expect("points").design;
+    let mut keys = vec![key(KeyCode::Tab), key(KeyCode::End), key(KeyCode::Enter)];
+    keys.extend(chars("h"));
+    let screen = text(&drive(&mut a, 80, 24, keys));
+    assert_eq!(a.mission.design, last);
+    assert_eq!(a.pareto_cursor, set.points.len() - 2, "h moves the cursor");
+    assert!(screen.contains("◆"), "{screen}");
+    let (t, _) = a.derived.current_point.expect("sinks");
+    assert!((t - set.points[set.points.len() - 1].descent_time_h).abs() < 1e-12);
+    // Enter again loads the neighbour.
+    drive(&mut a, 80, 24, vec![key(KeyCode::Enter)]);
+    assert_eq!(a.mission.design, set.points[set.points.len() - 2].design);
+}
+
+#[test]
+fn no_pareto_set_is_said_plainly_and_enter_loads_nothing() {
+    let mut a = app();
+    let design = a.mission.design;
+    let screen = text(&drive(
+        &mut a,
+        80,
+        24,
+        vec![key(KeyCode::Tab), key(KeyCode::Enter)],
+    ));
+    assert_eq!(a.mission.design, design);
+    assert!(screen.contains("no Pareto set yet"), "{screen}");
+    assert!(!screen.contains("◆"), "no made-up points:\n{screen}");
+}
+
+#[test]
+fn depth_change_marks_the_set_stale() {
+    let mut a = app_with_set();
+    let screen = text(&drive(&mut a, 80, 24, chars("l")));
+    assert_eq!(a.mission.site.depth_m, 5143.0);
+    assert!(a.derived.pareto_stale);
+    assert!(screen.contains("STALE: set is for 5133 m"), "{screen}");
+}
+
+const COMMENT: &str = "# The sea-trial configuration (Sec. 6; a row of Table 5).";
+
+#[test]
+fn save_writes_the_file_which_reloads_to_the_same_design_and_keeps_comments() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("mission.toml");
+    std::fs::write(&path, mission::load::EMBEDDED_DEFAULT).expect("write");
+    let args = TuiArgs {
+        mission: Some(path.clone()),
+        no_color: true,
+        marker: MarkerArg::Braille,
+    };
+    let mut a = build_app(&args).expect("loads");
+    // The log path is relative to the file's folder and missing there: shown, not fatal.
+    assert!(a.log_error.is_some());
+    let mut keys = chars("jhjL");
+    keys.extend(chars("s"));
+    let screen = text(&drive(&mut a, 80, 24, keys));
+    assert!(screen.contains("saved to"), "{screen}");
+    assert!(!a.modified());
+    let (m, _) = mission::load(Some(&path)).expect("reloads");
+    assert_eq!(m.design, a.mission.design);
+    assert_eq!(m.design.spheres, 4);
+    assert_eq!(m.design.ballast_kg, 402.0);
+    let saved = std::fs::read_to_string(&path).expect("read");
+    assert!(saved.contains(COMMENT), "comments kept");
+    // Quitting now does not ask.
+    drive(&mut a, 80, 24, chars("q"));
+    assert!(a.should_quit());
+}
+
+#[test]
+fn save_of_the_embedded_default_asks_for_a_path() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("new.toml");
+    let mut a = app();
+    let screen = text(&drive(&mut a, 80, 24, chars("jhs")));
+    assert!(matches!(a.mode, Mode::SavePath { .. }), "{screen}");
+    assert!(screen.contains("Save mission as"), "{screen}");
+    let mut keys = chars(&path.display().to_string());
+    keys.push(key(KeyCode::Enter));
+    drive(&mut a, 80, 24, keys);
+    assert_eq!(a.mode, Mode::Normal);
+    let (m, _) = mission::load(Some(&path)).expect("reloads");
+    assert_eq!(m.design.spheres, 4);
+    assert!(
+        std::fs::read_to_string(&path)
+            .expect("read")
+            .contains(COMMENT)
+    );
+    // Saving again goes to that file without asking.
+    drive(&mut a, 80, 24, chars("ls"));
+    assert_eq!(a.mode, Mode::Normal);
+    let (m, _) = mission::load(Some(&path)).expect("reloads");
+    assert_eq!(m.design.spheres, 5);
+}
+
+#[test]
+fn save_as_asks_before_overwriting_another_file() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let other = dir.path().join("other.toml");
+    std::fs::write(&other, "precious").expect("write");
+    let mut a = app();
+    let mut keys = chars("S");
+    keys.extend(chars(&other.display().to_string()));
+    keys.push(key(KeyCode::Enter));
+    let screen = text(&drive(&mut a, 80, 24, keys));
+    assert!(screen.contains("exists"), "{screen}");
+    assert_eq!(std::fs::read_to_string(&other).expect("read"), "precious");
+    drive(&mut a, 80, 24, vec![key(KeyCode::Enter)]);
+    assert!(
+        mission::load(Some(&other)).is_ok(),
+        "overwritten on the second Enter"
+    );
+}
+
+#[test]
+fn quitting_with_unsaved_changes_asks() {
+    let mut a = app();
+    let screen = text(&drive(&mut a, 80, 24, chars("jhq")));
+    assert!(!a.should_quit());
+    assert_eq!(a.mode, Mode::ConfirmQuit);
+    assert!(screen.contains("Unsaved changes"), "{screen}");
+    assert!(screen.contains("y quit, discard"), "{screen}");
+    drive(&mut a, 80, 24, chars("n"));
+    assert_eq!(a.mode, Mode::Normal);
+    assert!(!a.should_quit());
+    drive(&mut a, 80, 24, chars("qy"));
+    assert!(a.should_quit());
+}
+
+#[test]
+fn ctrl_c_quits_and_asks_once_when_unsaved() {
+    let mut a = app();
+    drive(&mut a, 80, 24, vec![ctrl_c()]);
+    assert!(a.should_quit(), "nothing unsaved: quits at once");
+    let mut a = app();
+    let mut keys = chars("jh");
+    keys.push(key(KeyCode::Enter)); // typing a value: Ctrl+C still works
+    keys.push(ctrl_c());
+    drive(&mut a, 80, 24, keys);
+    assert_eq!(a.mode, Mode::ConfirmQuit);
+    drive(&mut a, 80, 24, vec![ctrl_c()]);
+    assert!(a.should_quit());
+}
+
+#[test]
+fn no_panic_at_any_small_size() {
+    let states: [fn() -> Vec<io::Result<Event>>; 5] = [
+        Vec::new,
+        || chars("?"),
+        || vec![key(KeyCode::Enter)],
+        || chars("jhq"),
+        || chars("cc"),
+    ];
+    let mut sizes: Vec<(u16, u16)> = (1..=30)
+        .flat_map(|w| (1..=10).map(move |h| (w, h)))
+        .collect();
+    sizes.extend([
+        (79, 24),
+        (80, 23),
+        (80, 24),
+        (81, 25),
+        (100, 30),
+        (200, 60),
+        (300, 100),
+    ]);
+    for (w, h) in sizes {
+        for keys in states {
+            let mut a = app_with_set();
+            let buf = drive(&mut a, w, h, keys());
+            assert_eq!(buf.area.width, w);
+        }
+    }
+}
+
+#[test]
+fn resize_redraws_at_the_new_size() {
+    let mut a = app();
+    let mut terminal = Terminal::new(TestBackend::new(60, 20)).expect("terminal");
+    tui::run(&mut terminal, &mut a, vec![]).expect("runs");
+    assert!(text(terminal.backend().buffer()).contains("too small"));
+    terminal.backend_mut().resize(80, 24);
+    tui::run(&mut terminal, &mut a, vec![Ok(Event::Resize(80, 24))]).expect("runs");
+    let screen = text(terminal.backend().buffer());
+    assert!(screen.contains("READY"), "{screen}");
+}
+
+#[test]
+fn no_color_means_no_colour_and_the_selection_has_a_marker() {
+    let mut a = app_with_set();
+    let buf = drive(&mut a, 120, 40, vec![]);
+    for cell in buf.content() {
+        assert_eq!(cell.fg, Color::Reset, "{cell:?}");
+        assert_eq!(cell.bg, Color::Reset, "{cell:?}");
+    }
+    assert!(text(&buf).contains("> Depth"));
+    let args = TuiArgs::default();
+    let mut a = build_app(&args).expect("loads");
+    a.options.color = true;
+    let buf = drive(&mut a, 120, 40, vec![]);
+    let mut coloured = 0;
+    for cell in buf.content() {
+        for c in [cell.fg, cell.bg] {
+            assert!(!matches!(c, Color::Rgb(..) | Color::Indexed(_)), "{c:?}");
+            coloured += usize::from(c != Color::Reset);
+        }
+    }
+    assert!(coloured > 0, "the default theme has colours");
+}
+
+#[test]
+fn marker_option_changes_the_curve_glyphs() {
+    let braille = |s: &str| s.chars().any(|c| ('\u{2801}'..='\u{28ff}').contains(&c));
+    let mut a = app();
+    assert!(braille(&text(&drive(&mut a, 80, 24, vec![]))));
+    let args = TuiArgs {
+        no_color: true,
+        marker: MarkerArg::Block,
+        ..TuiArgs::default()
+    };
+    let mut a = build_app(&args).expect("loads");
+    let screen = text(&drive(&mut a, 80, 24, vec![]));
+    assert!(!braille(&screen), "{screen}");
+    assert!(screen.contains('█'), "{screen}");
+}
+
+#[test]
+fn hint_bar_and_log_overlay_are_shown() {
+    let mut a = app();
+    let screen = text(&drive(&mut a, 80, 24, vec![]));
+    let last = screen.lines().last().unwrap_or("");
+    assert!(last.contains("? help") && last.contains("q quit"), "{last}");
+    assert!(screen.contains("sea-trial-2021.csv (12 fixes)"), "{screen}");
+    assert!(screen.contains("• dive log"), "{screen}");
+}
