@@ -467,6 +467,70 @@ fn hint_bar_and_log_overlay_are_shown() {
     let screen = text(&drive(&mut a, 80, 24, vec![]));
     let last = screen.lines().last().unwrap_or("");
     assert!(last.contains("? help") && last.contains("q quit"), "{last}");
-    assert!(screen.contains("sea-trial-2021.csv (12 fixes)"), "{screen}");
+    assert!(
+        screen.contains("log: sea-trial-2021.csv, 12 fixes, last fix 105 min"),
+        "{screen}"
+    );
     assert!(screen.contains("• dive log"), "{screen}");
+}
+
+#[test]
+fn readme_lists_every_binding() {
+    let readme = include_str!("../README.md");
+    for b in lander::tui::keys::BINDINGS {
+        assert!(
+            readme.contains(b.label) && readme.contains(b.help),
+            "README lacks `{}` / {:?}",
+            b.label,
+            b.help
+        );
+    }
+}
+
+mod cli {
+    use assert_cmd::Command;
+    use predicates::prelude::*;
+
+    fn lander() -> Command {
+        Command::cargo_bin("lander").expect("binary")
+    }
+
+    #[test]
+    fn bare_lander_without_a_terminal_prints_the_assessment_and_a_hint() {
+        let simulate = lander().arg("simulate").output().expect("runs");
+        let out = lander().output().expect("runs");
+        assert!(out.status.success());
+        assert_eq!(out.stdout, simulate.stdout, "what `lander simulate` prints");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(stderr.lines().count(), 1, "{stderr}");
+        assert!(
+            stderr.starts_with("hint: run `lander` in a terminal"),
+            "{stderr}"
+        );
+    }
+
+    #[test]
+    fn tui_without_a_terminal_is_bad_input() {
+        lander()
+            .arg("tui")
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains("not a terminal"));
+    }
+
+    #[test]
+    fn tui_reports_a_bad_mission_or_marker() {
+        lander()
+            .args(["tui", "no-such-mission.toml"])
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains(
+                "no-such-mission.toml: no such file",
+            ));
+        lander()
+            .args(["tui", "--marker", "sparkle"])
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains("braille"));
+    }
 }

@@ -70,15 +70,16 @@ pub fn build_app(args: &TuiArgs) -> Result<App, CliError> {
     Ok(App::new(mission, source, logs, options))
 }
 
-/// Runs `tui`: needs a terminal on standard output.
+/// Runs `tui`: loads the mission (bad input is reported first), then needs a terminal on
+/// standard output.
 pub fn run(args: &TuiArgs) -> Result<ExitCode, CliError> {
+    let mut app = build_app(args)?;
     if !std::io::stdout().is_terminal() {
         return Err(CliError::Usage(
             "standard output is not a terminal: `lander tui` needs one; use `lander simulate` for text output"
                 .to_string(),
         ));
     }
-    let mut app = build_app(args)?;
     crate::tui::run_terminal(&mut app).map_err(|e| CliError::Output(e.to_string()))?;
     Ok(ExitCode::from(EXIT_OK))
 }

@@ -876,10 +876,20 @@ impl App {
                     return;
                 }
                 let base = self.source.text.clone();
+                let old_folder = self.source.path.as_deref().and_then(Path::parent);
+                let moved_logs =
+                    !self.mission.site.dive_logs.is_empty() && old_folder != path.parent();
                 match self.write_mission(&path, &base) {
                     Ok(()) => {
                         self.mode = Mode::Normal;
-                        self.info(format!("saved to {}", path.display()));
+                        if moved_logs {
+                            self.info(format!(
+                                "saved to {}; its site.dive_logs paths are relative to that folder",
+                                path.display()
+                            ));
+                        } else {
+                            self.info(format!("saved to {}", path.display()));
+                        }
                         if quit_after {
                             self.quit = true;
                         }

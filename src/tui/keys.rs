@@ -234,14 +234,6 @@ pub const BINDINGS: &[Binding] = &[
         hint: Some("pane"),
     },
     Binding {
-        keys: &[(ch('c'), A::CycleChart)],
-        label: "c",
-        hint_keys: "c",
-        scope: Scope::Main,
-        help: "chart: depth/speed/both",
-        hint: Some("chart"),
-    },
-    Binding {
         keys: &[(ch('s'), A::Save)],
         label: "s",
         hint_keys: "s",
@@ -256,6 +248,14 @@ pub const BINDINGS: &[Binding] = &[
         scope: Scope::Main,
         help: "save to a new file",
         hint: None,
+    },
+    Binding {
+        keys: &[(ch('c'), A::CycleChart)],
+        label: "c",
+        hint_keys: "c",
+        scope: Scope::Main,
+        help: "chart: depth/speed/both",
+        hint: Some("chart"),
     },
     Binding {
         keys: &[(ch('?'), A::ToggleHelp), (plain(K::F(1)), A::ToggleHelp)],

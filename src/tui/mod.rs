@@ -71,7 +71,14 @@ pub fn terminal_events() -> impl Iterator<Item = io::Result<Event>> {
 /// capture, and the terminal restored on quit, on error and on panic (ratatui's panic hook).
 /// Ctrl+C arrives as a key in raw mode and quits through the binding table.
 pub fn run_terminal(app: &mut App) -> Result<(), TuiError> {
-    let mut terminal = ratatui::try_init()?;
+    let mut terminal = match ratatui::try_init() {
+        Ok(t) => t,
+        Err(e) => {
+            // Raw mode may already be on when entering the alternate screen failed.
+            ratatui::restore();
+            return Err(e.into());
+        }
+    };
     let result = run(&mut terminal, app, terminal_events());
     ratatui::restore();
     result

@@ -63,6 +63,10 @@ fn legend<'a>(app: &App, theme: Theme, what: &str) -> Vec<Span<'a>> {
             theme.color_style(theme.log()),
         ));
     }
+    spans.push(Span::styled(
+        "│ seabed, landing ",
+        theme.color_style(theme.mark()),
+    ));
     spans
 }
 

@@ -132,17 +132,24 @@ fn render_status(frame: &mut Frame, area: Rect, app: &App, theme: Theme) {
                 (Some(e), _) => format!("dive log not loaded: {e}"),
                 (None, []) => "no dive log named by the mission".to_string(),
                 (None, logs) => format!(
-                    "dive log: {}",
+                    "log: {}",
                     logs.iter()
-                        .map(|l| format!("{} ({} fixes)", l.name, l.points.len()))
+                        .map(|l| {
+                            let last_min = l.points.last().map_or(0.0, |p| p.t_s / 60.0);
+                            format!(
+                                "{}, {} fixes, last fix {last_min:.0} min",
+                                l.name,
+                                l.points.len()
+                            )
+                        })
                         .collect::<Vec<_>>()
-                        .join(", ")
+                        .join("; ")
                 ),
             };
             Line::from(Span::styled(
                 format!(
-                    " water {} kg/m³ · drag scale {} · {log}",
-                    app.mission.environment.water_density_kg_m3, app.mission.drag.scale
+                    " {log} · water {} kg/m³",
+                    app.mission.environment.water_density_kg_m3
                 ),
                 theme.dim(),
             ))
@@ -243,7 +250,7 @@ fn render_prompt(frame: &mut Frame, area: Rect, app: &App, theme: Theme) {
             )));
             if let Some(e) = error {
                 lines.push(Line::from(Span::styled(
-                    format!("{} {e}", super::theme::FLAG_SYMBOL),
+                    format!("{} {e}", super::theme::FAIL_SYMBOL),
                     theme.fail(),
                 )));
             }

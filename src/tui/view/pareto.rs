@@ -25,10 +25,7 @@ pub fn render(frame: &mut Frame, area: Rect, app: &App, theme: Theme) {
         let block = super::pane(" Pareto set ", focused, theme);
         let text = vec![
             Line::from("no Pareto set yet"),
-            Line::from(Span::styled(
-                "no optimiser result is loaded for this mission",
-                theme.dim(),
-            )),
+            Line::from(Span::styled("none is loaded for this mission", theme.dim())),
         ];
         frame.render_widget(
             Paragraph::new(text).wrap(Wrap { trim: true }).block(block),
