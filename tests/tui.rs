@@ -306,6 +306,28 @@ fn save_writes_the_file_which_reloads_to_the_same_design_and_keeps_comments() {
 }
 
 #[test]
+fn save_refuses_to_overwrite_a_file_changed_on_disk() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("mission.toml");
+    std::fs::write(&path, mission::load::EMBEDDED_DEFAULT).expect("write");
+    let args = TuiArgs {
+        mission: Some(path.clone()),
+        no_color: true,
+        marker: MarkerArg::Braille,
+    };
+    let mut a = build_app(&args).expect("loads");
+    let edited = format!(
+        "{}\n# edited by someone else\n",
+        mission::load::EMBEDDED_DEFAULT
+    );
+    std::fs::write(&path, &edited).expect("write");
+    let screen = text(&drive(&mut a, 80, 24, chars("jhs")));
+    assert!(screen.contains("changed on disk"), "{screen}");
+    assert_eq!(std::fs::read_to_string(&path).expect("read"), edited);
+    assert!(a.modified(), "still unsaved");
+}
+
+#[test]
 fn save_of_the_embedded_default_asks_for_a_path() {
     let dir = tempfile::tempdir().expect("tempdir");
     let path = dir.path().join("new.toml");

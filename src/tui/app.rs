@@ -969,6 +969,26 @@ mod tests {
     }
 
     #[test]
+    fn only_input_and_resize_ask_for_a_redraw() {
+        use ratatui::crossterm::event::{KeyEventState, KeyModifiers};
+        let mut a = app();
+        assert!(!a.handle_event(&Event::FocusGained));
+        assert!(!a.handle_event(&Event::Paste("x".into())));
+        assert!(a.handle_event(&Event::Resize(80, 24)));
+        let release = KeyEvent {
+            code: KeyCode::Char('j'),
+            modifiers: KeyModifiers::NONE,
+            kind: KeyEventKind::Release,
+            state: KeyEventState::NONE,
+        };
+        assert!(!a.handle_event(&Event::Key(release)));
+        assert_eq!(a.field, Field::Depth, "a key release does nothing");
+        let press = KeyEvent::new(KeyCode::Char('j'), KeyModifiers::NONE);
+        assert!(a.handle_event(&Event::Key(press)));
+        assert_eq!(a.field, Field::Spheres);
+    }
+
+    #[test]
     fn trim_number_keeps_minimum_decimals() {
         assert_eq!(trim_number(392.0, 1, 3), "392.0");
         assert_eq!(trim_number(392.25, 1, 3), "392.25");

@@ -173,7 +173,7 @@ fn details(frame: &mut Frame, area: Rect, app: &App, theme: Theme, focused: bool
             p.descent_time_h, p.subsidence_mm
         )),
         Line::from(format!(
-            "  {} sph {} kg",
+            "  {} spheres, {} kg",
             p.design.spheres,
             trim_number(p.design.ballast_kg, 1, 1)
         )),
