@@ -4,7 +4,7 @@
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::text::{Line, Span};
-use ratatui::widgets::canvas::{Canvas, Points};
+use ratatui::widgets::canvas::{Canvas, Line as CanvasLine, Points};
 use ratatui::widgets::{Block, Paragraph, Wrap};
 
 use crate::tui::app::{App, Pane, trim_number};
@@ -124,6 +124,17 @@ fn scatter(frame: &mut Frame, area: Rect, app: &App, theme: Theme) {
         .x_bounds(xb)
         .y_bounds(yb)
         .paint(|ctx| {
+            // The front as a curve through its points (sorted by descent time), then the
+            // points themselves.
+            for w in d.front.windows(2) {
+                ctx.draw(&CanvasLine::new(
+                    w[0].0,
+                    w[0].1,
+                    w[1].0,
+                    w[1].1,
+                    theme.front(),
+                ));
+            }
             ctx.draw(&Points::new(&d.front, theme.front()));
             ctx.layer();
             if let Some((x, y)) = d.current_point {
