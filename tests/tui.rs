@@ -3,6 +3,7 @@
 
 use std::io;
 
+use crossterm::event::{Event, KeyCode, KeyEvent, KeyModifiers};
 use lander::cli::tui::{MarkerArg, TuiArgs, build_app};
 use lander::mission::{self, Design};
 use lander::optimize::ParetoPoint;
@@ -12,7 +13,6 @@ use lander::tui::{self, App};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use ratatui::buffer::Buffer;
-use ratatui::crossterm::event::{Event, KeyCode, KeyEvent, KeyModifiers};
 use ratatui::style::Color;
 
 /// The planner on the embedded default, without colour and without a Pareto set.

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use ratatui::crossterm::event::{Event, KeyCode, KeyEvent, KeyEventKind};
+use crossterm::event::{Event, KeyCode, KeyEvent, KeyEventKind};
 use ratatui::symbols::Marker;
 
 use super::keys::{self, Scope};
@@ -667,7 +667,7 @@ impl App {
                     if let KeyCode::Char(c) = key.code {
                         if !key
                             .modifiers
-                            .intersects(ratatui::crossterm::event::KeyModifiers::CONTROL)
+                            .intersects(crossterm::event::KeyModifiers::CONTROL)
                         {
                             self.update(Action::Input(c));
                         }
@@ -970,7 +970,7 @@ mod tests {
 
     #[test]
     fn only_input_and_resize_ask_for_a_redraw() {
-        use ratatui::crossterm::event::{KeyEventState, KeyModifiers};
+        use crossterm::event::{KeyEventState, KeyModifiers};
         let mut a = app();
         assert!(!a.handle_event(&Event::FocusGained));
         assert!(!a.handle_event(&Event::Paste("x".into())));

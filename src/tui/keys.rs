@@ -1,7 +1,7 @@
 //! The one binding table. The key handler ([`lookup`]), the help overlay and the key-hint bar
 //! are all generated from [`BINDINGS`], so what the screen says is what the keys do.
 
-use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 
 use super::app::{Action, Step};
 
@@ -418,7 +418,7 @@ pub fn in_scope(scope: Scope) -> impl Iterator<Item = &'static Binding> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use ratatui::crossterm::event::KeyEventKind;
+    use crossterm::event::KeyEventKind;
 
     fn ev(code: KeyCode, mods: KeyModifiers) -> KeyEvent {
         KeyEvent::new_with_kind(code, mods, KeyEventKind::Press)

@@ -12,9 +12,9 @@ pub mod view;
 
 use std::io;
 
+use crossterm::event::{self, Event};
 use ratatui::Terminal;
 use ratatui::backend::Backend;
-use ratatui::crossterm::event::{self, Event};
 
 pub use app::{Action, App, Options};
 
