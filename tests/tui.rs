@@ -509,6 +509,17 @@ fn readme_lists_every_binding() {
     }
 }
 
+#[test]
+fn readme_capture_is_the_current_80x24_screen() {
+    let readme = include_str!("../README.md");
+    let mut a = app();
+    let screen = text(&drive(&mut a, 80, 24, vec![]));
+    assert!(
+        readme.contains(&screen),
+        "README's 80×24 capture is out of date; the screen is now:\n{screen}"
+    );
+}
+
 mod cli {
     use assert_cmd::Command;
     use predicates::prelude::*;

@@ -258,7 +258,7 @@ fn render_prompt(frame: &mut Frame, area: Rect, app: &App, theme: Theme) {
         _ => {
             title = " Unsaved changes ".to_string();
             lines.push(Line::from(
-                "The design differs from the mission file. Quit anyway?",
+                "The design or depth differs from what was last saved. Quit anyway?",
             ));
         }
     }
