@@ -134,17 +134,17 @@ pub fn parse(text: &str, file: &str) -> Result<DiveLog, LogError> {
             ));
         }
         let t_s = t * scale_s;
-        if let Some(prev) = points.last() {
-            if t_s <= prev.t_s {
-                return Err(fail(
-                    Some(line),
-                    format!(
-                        "{} = {t}: times must increase (previous row is {})",
-                        columns[time_col],
-                        prev.t_s / scale_s
-                    ),
-                ));
-            }
+        if let Some(prev) = points.last()
+            && t_s <= prev.t_s
+        {
+            return Err(fail(
+                Some(line),
+                format!(
+                    "{} = {t}: times must increase (previous row is {})",
+                    columns[time_col],
+                    prev.t_s / scale_s
+                ),
+            ));
         }
         points.push(LogPoint { t_s, depth_m });
     }

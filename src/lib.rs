@@ -9,3 +9,4 @@ pub mod mission;
 pub mod optimize;
 pub mod physics;
 pub mod sweep;
+pub mod tui;

@@ -5,6 +5,7 @@ pub mod check;
 pub mod output;
 pub mod simulate;
 pub mod sweep;
+pub mod tui;
 
 use std::process::ExitCode;
 
@@ -35,7 +36,8 @@ pub enum CliError {
 
 /// Plan the free-fall descent of a deep-sea benthic lander.
 ///
-/// Without a subcommand, assesses the embedded default mission's design.
+/// Without a subcommand, opens the planner (`tui`) on the embedded default mission; when
+/// standard output is not a terminal, prints what `simulate` prints instead.
 #[derive(Debug, Parser)]
 #[command(name = "lander", version, about, long_about = None)]
 pub struct Cli {
@@ -53,6 +55,9 @@ pub enum Command {
     Check(check::CheckArgs),
     /// Map descent time and subsidence over two design variables (paper Figures 5 and 6).
     Sweep(sweep::SweepArgs),
+    /// Open the deck-side planner, a terminal UI: edit the design, see the descent and the
+    /// checks, pick from the Pareto set, save.
+    Tui(tui::TuiArgs),
 }
 
 /// Runs the parsed command line and returns the process exit code.
@@ -61,7 +66,8 @@ pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
         Some(Command::Simulate(a)) => simulate::run(&a),
         Some(Command::Check(a)) => check::run(&a),
         Some(Command::Sweep(a)) => sweep::run(&a),
-        None => simulate::run(&simulate::SimulateArgs::default_mission()),
+        Some(Command::Tui(a)) => tui::run(&a),
+        None => tui::run_default(),
     }
 }
 

@@ -293,7 +293,7 @@ pub fn simulate_reference<D: Dynamics>(dynamics: &D, step_s: f64, opts: &SimOpti
         }
         s = s1;
         a = dynamics.acceleration_m_s2(s[0], s[1]);
-        if steps % keep_every == 0 {
+        if steps.is_multiple_of(keep_every) {
             samples.push(Sample {
                 t_s: steps as f64 * h,
                 depth_m: s[0],
