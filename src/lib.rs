@@ -2,6 +2,7 @@
 //!
 //! The core ([`mission`], [`physics`]) is pure; [`cli`] reads files, calls it and presents.
 
+pub mod calibrate;
 pub mod cli;
 pub mod divelog;
 pub mod fsutil;

@@ -1,7 +1,10 @@
 //! The command line: one file per subcommand, each a thin shell over the core.
 
 pub mod args;
+pub mod calibrate;
 pub mod check;
+pub mod compare;
+pub mod fit;
 pub mod output;
 pub mod simulate;
 
@@ -50,6 +53,16 @@ pub enum Command {
     Simulate(simulate::SimulateArgs),
     /// Print the constraint checks; exit 0 if all pass, 1 if any fails, 2 on bad input.
     Check(check::CheckArgs),
+    /// Compare the model's descent with a dive log: RMS and largest error, steady speed, landing.
+    Compare(compare::CompareArgs),
+    /// Fit the drag scale (and optionally the added mass) to a dive log; write a calibrated mission.
+    Calibrate(calibrate::CalibrateArgs),
+    /// Fit drag = quadratic·v|v| + linear·v to a velocity_m_s,force_n table (Eq. 6/7 form).
+    FitDrag(fit::FitDragArgs),
+    /// Fit the plate factor c0 + c1·A + c2·A² to a plate_area_m2,drag_factor table (Eq. 9).
+    FitPlate(fit::FitArgs),
+    /// Fit the added mass F_diff = M_A·a to an acceleration_m_s2,force_difference_n table (Table 3).
+    FitAddedMass(fit::FitArgs),
 }
 
 /// Runs the parsed command line and returns the process exit code.
@@ -57,6 +70,11 @@ pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
     match cli.command {
         Some(Command::Simulate(a)) => simulate::run(&a),
         Some(Command::Check(a)) => check::run(&a),
+        Some(Command::Compare(a)) => compare::run(&a),
+        Some(Command::Calibrate(a)) => calibrate::run(&a),
+        Some(Command::FitDrag(a)) => fit::run_drag(&a),
+        Some(Command::FitPlate(a)) => fit::run_plate(&a),
+        Some(Command::FitAddedMass(a)) => fit::run_added_mass(&a),
         None => simulate::run(&simulate::SimulateArgs::default_mission()),
     }
 }

@@ -24,6 +24,46 @@ pub enum Edit {
     Integer(&'static str, i64),
     /// A string value.
     Text(&'static str, String),
+    /// An array of floats, e.g. `drag.plate_factor`.
+    FloatArray(&'static str, Vec<f64>),
+    /// A comment that records why a value changed: at a value's key, a trailing comment on the
+    /// value's line (replacing any trailing comment there); at a table's key, the comment lines
+    /// just above its header, one per line of the text (replacing only the table's own header
+    /// comment). The key must exist (make the value edit first); no leading `#` in the text.
+    Note(&'static str, String),
+}
+
+/// Puts `text` on one line as a TOML comment (newlines would end the comment early).
+fn comment_line(text: &str) -> String {
+    let one: String = text
+        .chars()
+        .map(|c| if c == '\n' || c == '\r' { ' ' } else { c })
+        .collect();
+    format!("# {}", one.trim())
+}
+
+fn note(doc: &mut DocumentMut, key: &str, text: &str, file: &str) -> Result<(), SaveError> {
+    let missing = || SaveError {
+        file: file.to_string(),
+        message: format!("cannot annotate {key}: no such key"),
+    };
+    let mut item = doc.as_item_mut();
+    for part in key.split('.') {
+        item = item.get_mut(part).ok_or_else(missing)?;
+    }
+    match item {
+        Item::Value(v) => {
+            v.decor_mut().set_suffix(format!(" {}", comment_line(text)));
+            Ok(())
+        }
+        Item::Table(t) => {
+            let lines: Vec<String> = text.lines().map(comment_line).collect();
+            t.decor_mut()
+                .set_prefix(format!("\n{}\n", lines.join("\n")));
+            Ok(())
+        }
+        _ => Err(missing()),
+    }
 }
 
 fn put(doc: &mut DocumentMut, key: &str, new: Value, file: &str) -> Result<(), SaveError> {
@@ -62,6 +102,11 @@ pub fn apply(text: &str, edits: &[Edit], file: &str) -> Result<String, SaveError
             Edit::Float(k, v) => put(&mut doc, k, Value::from(*v), file)?,
             Edit::Integer(k, v) => put(&mut doc, k, Value::from(*v), file)?,
             Edit::Text(k, v) => put(&mut doc, k, Value::from(v.as_str()), file)?,
+            Edit::FloatArray(k, v) => {
+                let array: toml_edit::Array = v.iter().copied().collect();
+                put(&mut doc, k, Value::Array(array), file)?
+            }
+            Edit::Note(k, text) => note(&mut doc, k, text, file)?,
         }
     }
     Ok(doc.to_string())
@@ -102,6 +147,35 @@ mod tests {
         let original = parse(EMBEDDED_DEFAULT, "orig").expect("default");
         assert_eq!(m.drag, original.drag);
         assert_eq!(text.lines().count(), EMBEDDED_DEFAULT.lines().count());
+    }
+
+    #[test]
+    fn notes_and_arrays_keep_the_rest() {
+        let edits = [
+            Edit::Float("drag.scale", 0.5),
+            Edit::Note("drag.scale", "calibrated\nfrom a log".into()),
+            Edit::FloatArray("drag.plate_factor", vec![1.0, 2.0, 3.0]),
+            Edit::Text("calibration.log", "x.csv".into()),
+            Edit::Note("calibration", "Where the calibration came from.".into()),
+        ];
+        let text = apply(EMBEDDED_DEFAULT, &edits, "m.toml").expect("edits");
+        assert!(
+            text.contains("scale = 0.5 # calibrated from a log\n"),
+            "{text}"
+        );
+        assert!(text.contains("plate_factor = [1.0, 2.0, 3.0]"), "{text}");
+        assert!(
+            text.contains("\n# Where the calibration came from.\n[calibration]\nlog = \"x.csv\"")
+        );
+        // The comments above the changed values stay.
+        assert!(text.contains("# Overall scale on every drag term, dimensionless."));
+        let e = apply(
+            EMBEDDED_DEFAULT,
+            &[Edit::Note("drag.nope", "x".into())],
+            "m.toml",
+        )
+        .unwrap_err();
+        assert!(e.message.contains("drag.nope"), "{e}");
     }
 
     #[test]

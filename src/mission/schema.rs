@@ -32,6 +32,38 @@ pub struct Mission {
     pub search: SearchSpace,
     /// Integrator settings.
     pub simulation: SimulationSpec,
+    /// Where this mission's calibration came from (written by `lander calibrate`); absent in an
+    /// uncalibrated mission.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub calibration: Option<CalibrationRecord>,
+}
+
+/// Provenance of a calibration from a dive log (the `[calibration]` table `lander calibrate`
+/// writes). It records where the mission's fitted values came from; the model uses the fitted
+/// values themselves (`drag.scale`, `lander.added_mass_kg`), never this table.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CalibrationRecord {
+    /// The dive log fitted (its name as given, relative paths as the mission names them).
+    pub log: String,
+    /// What was fitted: `drag` or `drag+added-mass`.
+    pub fit: String,
+    /// The mission calibrated (file path or `<embedded default>`) and its name.
+    pub base_mission: String,
+    /// [`Mission::model_fingerprint`] of the mission before calibration.
+    pub base_fingerprint: String,
+    /// The command that made this calibration.
+    pub command: String,
+    /// Number of log fixes fitted.
+    pub fixes: usize,
+    /// Drag scale before calibration, dimensionless.
+    pub drag_scale_before: f64,
+    /// Added mass before calibration, kg.
+    pub added_mass_before_kg: f64,
+    /// RMS depth error at the log's fixes before calibration, m.
+    pub rms_before_m: f64,
+    /// RMS depth error at the log's fixes with the calibrated values as written, m.
+    pub rms_after_m: f64,
 }
 
 /// Masses and buoyancies of the lander (paper Sec. 2.1, Table 3, Appendix B).

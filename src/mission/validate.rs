@@ -292,6 +292,39 @@ pub fn mission(m: &Mission) -> Result<(), FieldError> {
         Some((1000.0, false)),
         "h",
     )?;
+    if let Some(c) = &m.calibration {
+        calibration(c)?;
+    }
+    Ok(())
+}
+
+/// Checks the `[calibration]` provenance table.
+pub fn calibration(c: &super::schema::CalibrationRecord) -> Result<(), FieldError> {
+    if c.fit != "drag" && c.fit != "drag+added-mass" {
+        return Err(err(
+            "calibration.fit",
+            format!("\"{}\"", c.fit),
+            "must be \"drag\" or \"drag+added-mass\"",
+        ));
+    }
+    if c.log.trim().is_empty() {
+        return Err(err(
+            "calibration.log",
+            "\"\"",
+            "must name the dive log fitted",
+        ));
+    }
+    if c.fixes < 2 {
+        return Err(err("calibration.fixes", c.fixes, "must be at least 2"));
+    }
+    positive("calibration.drag_scale_before", c.drag_scale_before, "")?;
+    non_negative(
+        "calibration.added_mass_before_kg",
+        c.added_mass_before_kg,
+        "kg",
+    )?;
+    non_negative("calibration.rms_before_m", c.rms_before_m, "m")?;
+    non_negative("calibration.rms_after_m", c.rms_after_m, "m")?;
     Ok(())
 }
 

@@ -1,0 +1,184 @@
+//! Trust from field data: the model against dive logs ([`compare`]), calibration of the drag
+//! scale and added mass from a log ([`fit`]), and refits of the paper's coefficients from CFD or
+//! tank tables ([`coeffs`]: Eq. 6/7, Eq. 9, Table 3). Pure: text and values in, values out.
+//!
+//! For the TUI: [`compare::log_rms_m`] gives the RMS error of a mission's descent against a
+//! log, and [`calibrated_mission`] the mission with its drag scale fitted to a log.
+
+pub mod coeffs;
+pub mod compare;
+pub mod fit;
+
+pub use compare::{Comparison, Window, compare, log_rms_m};
+pub use fit::{Calibration, FitError, FitKind, calibrate};
+
+use crate::divelog::DiveLog;
+use crate::mission::save::{self, Edit, SaveError};
+use crate::mission::schema::CalibrationRecord;
+use crate::mission::{Design, Mission};
+
+/// Why a comparison or calibration could not be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CalibrationError {
+    /// The comparison itself failed (a bad window).
+    #[error(transparent)]
+    Compare(#[from] compare::CompareError),
+    /// The fit was refused.
+    #[error(transparent)]
+    Fit(#[from] FitError),
+}
+
+/// The mission with its drag scale fitted to `log` (the mission's own design and site depth):
+/// what the TUI switches to when the operator asks for the calibrated prediction.
+pub fn calibrated_mission(mission: &Mission, log: &DiveLog) -> Result<Mission, CalibrationError> {
+    calibrate(
+        mission,
+        &mission.design,
+        mission.site.depth_m,
+        log,
+        FitKind::Drag,
+    )
+    .map(|c| c.mission)
+}
+
+/// Where a calibration came from, as recorded in the calibrated file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Provenance {
+    /// The calibrated mission's file (or `<embedded default>`).
+    pub base_file: String,
+    /// The log as the user named it (or as the mission names it).
+    pub log: String,
+    /// The command that made the calibration.
+    pub command: String,
+}
+
+/// The `[calibration]` record for `calibration` of `base`.
+pub fn record(
+    base: &Mission,
+    calibration: &Calibration,
+    provenance: &Provenance,
+) -> CalibrationRecord {
+    CalibrationRecord {
+        log: provenance.log.clone(),
+        fit: calibration.fit.name().to_string(),
+        base_mission: format!("{} ({})", base.name, provenance.base_file),
+        base_fingerprint: base.model_fingerprint(),
+        command: provenance.command.clone(),
+        fixes: calibration.before.fixes.len(),
+        drag_scale_before: calibration.drag_scale_before,
+        added_mass_before_kg: calibration.added_mass_before_kg,
+        rms_before_m: round_tenth(calibration.rms_before_m()),
+        rms_after_m: round_tenth(calibration.rms_after_m()),
+    }
+}
+
+/// Rounds to one decimal (the nearest double to the decimal, so files print it plainly).
+fn round_tenth(x: f64) -> f64 {
+    (x * 10.0).round() / 10.0
+}
+
+/// The name a calibrated mission gets: the base name with ` (calibrated)`, once.
+pub fn calibrated_name(name: &str) -> String {
+    if name.ends_with("(calibrated)") {
+        name.to_string()
+    } else {
+        format!("{name} (calibrated)")
+    }
+}
+
+/// The calibrated mission file: `base_text` (the mission calibrated, `file` names it in errors)
+/// with the fitted values, a comment beside each, the new name and a `[calibration]` provenance
+/// table; every other line and comment kept.
+pub fn calibrated_text(
+    base_text: &str,
+    file: &str,
+    base: &Mission,
+    calibration: &Calibration,
+    provenance: &Provenance,
+) -> Result<String, SaveError> {
+    let rec = record(base, calibration, provenance);
+    let why = format!(
+        "calibrated by `{}` on {}: RMS {:.1} -> {:.1} m; was {:?}",
+        provenance.command,
+        provenance.log,
+        rec.rms_before_m,
+        rec.rms_after_m,
+        calibration.drag_scale_before
+    );
+    let mut edits = vec![
+        Edit::Text("name", calibrated_name(&base.name)),
+        Edit::Float("drag.scale", calibration.drag_scale),
+        Edit::Note("drag.scale", why),
+    ];
+    if calibration.fit == FitKind::DragAddedMass {
+        edits.push(Edit::Float(
+            "lander.added_mass_kg",
+            calibration.added_mass_kg,
+        ));
+        edits.push(Edit::Note(
+            "lander.added_mass_kg",
+            format!(
+                "calibrated by `{}` on {}; was {:?}",
+                provenance.command, provenance.log, calibration.added_mass_before_kg
+            ),
+        ));
+    }
+    edits.extend([
+        Edit::Text("calibration.log", rec.log),
+        Edit::Text("calibration.fit", rec.fit),
+        Edit::Text("calibration.base_mission", rec.base_mission),
+        Edit::Text("calibration.base_fingerprint", rec.base_fingerprint),
+        Edit::Text("calibration.command", rec.command),
+        Edit::Integer("calibration.fixes", rec.fixes as i64),
+        Edit::Float("calibration.drag_scale_before", rec.drag_scale_before),
+        Edit::Float("calibration.added_mass_before_kg", rec.added_mass_before_kg),
+        Edit::Float("calibration.rms_before_m", rec.rms_before_m),
+        Edit::Float("calibration.rms_after_m", rec.rms_after_m),
+        Edit::Note(
+            "calibration",
+            "Where this mission's calibration came from, written by `lander calibrate`.\n\
+             The model uses drag.scale and lander.added_mass_kg; this table only records them."
+                .into(),
+        ),
+    ]);
+    save::apply(base_text, &edits, file)
+}
+
+/// What to calibrate: a mission's design at a depth against a log.
+#[derive(Debug, Clone, Copy)]
+pub struct Job<'a> {
+    /// The mission calibrated.
+    pub mission: &'a Mission,
+    /// The design the log was recorded with.
+    pub design: Design,
+    /// Water depth of the logged dive, m.
+    pub depth_m: f64,
+    /// The log.
+    pub log: &'a DiveLog,
+    /// What to fit.
+    pub fit: FitKind,
+}
+
+/// Calibrates `job` and returns the calibration with the calibrated file's text (made from
+/// `base_text`, the mission's text; `file` names it): the library path behind
+/// `lander calibrate --write`, and the one the test that keeps the shipped calibrated mission
+/// current calls.
+pub fn calibrate_to_text(
+    base_text: &str,
+    file: &str,
+    job: &Job<'_>,
+    provenance: &Provenance,
+) -> Result<(Calibration, String), String> {
+    let c = calibrate(job.mission, &job.design, job.depth_m, job.log, job.fit)
+        .map_err(|e| e.to_string())?;
+    let text =
+        calibrated_text(base_text, file, job.mission, &c, provenance).map_err(|e| e.to_string())?;
+    // The file must load back as the calibrated mission before anyone writes it.
+    let reloaded = crate::mission::parse(&text, file).map_err(|e| e.to_string())?;
+    if reloaded.drag != c.mission.drag || reloaded.lander != c.mission.lander {
+        return Err(format!(
+            "{file}: the calibrated text does not load back as the fitted model"
+        ));
+    }
+    Ok((c, text))
+}
