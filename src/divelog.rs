@@ -60,7 +60,24 @@ pub fn parse(text: &str, file: &str) -> Result<DiveLog, LogError> {
             "no header: expected `time_min,depth_m` or `time_s,depth_m`".into(),
         )
     })?;
+    let header = header.trim_start_matches('\u{feff}');
     let columns: Vec<&str> = header.split(',').map(str::trim).collect();
+    if let Some((i, c)) = columns
+        .iter()
+        .enumerate()
+        .find(|(i, c)| columns[..*i].contains(c))
+    {
+        return Err(fail(
+            Some(header_line),
+            format!("column {} `{c}` appears twice", i + 1),
+        ));
+    }
+    if columns.contains(&"time_min") && columns.contains(&"time_s") {
+        return Err(fail(
+            Some(header_line),
+            "both `time_min` and `time_s`: declare one time column".into(),
+        ));
+    }
     let mut time_col = None;
     let mut depth_col = None;
     let mut scale_s = 1.0;
@@ -231,6 +248,12 @@ mod tests {
         assert!(e.message.contains("temp_c"), "{e}");
         let e = parse("time_s,depth_m\n0,0\n", "x.csv").unwrap_err();
         assert!(e.message.contains("at least"), "{e}");
+        let e = parse("time_min,time_s,depth_m\n0,0,0\n1,60,1\n", "x.csv").unwrap_err();
+        assert!(e.message.contains("declare one time column"), "{e}");
+        let e = parse("time_s,depth_m,depth_m\n0,0,0\n", "x.csv").unwrap_err();
+        assert_eq!(e.to_string(), "x.csv:1: column 3 `depth_m` appears twice");
+        let bom = parse("\u{feff}time_s,depth_m\n0,0\n10,5\n", "x.csv").expect("a BOM is fine");
+        assert_eq!(bom.points.len(), 2);
         let e = parse("# only a comment\n", "x.csv").unwrap_err();
         assert!(e.message.contains("header"), "{e}");
         assert_eq!(

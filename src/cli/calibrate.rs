@@ -171,12 +171,12 @@ pub fn text(r: &CalibrateReport) -> String {
         r.fit, r.iterations, r.condition_number
     ));
     line(format!(
-        "Drag scale   {} -> {} (standard error {:.4})",
+        "Drag scale   {:?} -> {:?} (standard error {:.4})",
         r.drag_scale_before, r.drag_scale, r.drag_scale_std_error
     ));
     if let Some(se) = r.added_mass_std_error_kg {
         line(format!(
-            "Added mass   {} -> {} kg (standard error {se:.0} kg)",
+            "Added mass   {:?} -> {:?} kg (standard error {se:.0} kg)",
             r.added_mass_before_kg, r.added_mass_kg
         ));
     }
@@ -229,8 +229,22 @@ pub fn canonical_command(args: &CalibrateArgs) -> String {
     parts.join(" ")
 }
 
-/// Runs `calibrate`.
-pub fn run(args: &CalibrateArgs) -> Result<ExitCode, CliError> {
+/// A calibration ready to print and write.
+#[derive(Debug, Clone)]
+pub struct Prepared {
+    /// The mission and design calibrated.
+    pub resolved: Resolved,
+    /// The log as named.
+    pub log_name: String,
+    /// The fit.
+    pub calibration: Calibration,
+    /// The calibrated mission file's text.
+    pub text: String,
+}
+
+/// Everything `calibrate` does short of writing and printing: load, fit and build the
+/// calibrated file's text (the path the shipped calibrated mission is checked against).
+pub fn prepare(args: &CalibrateArgs) -> Result<Prepared, CliError> {
     let resolved = args.design.resolve()?;
     let (log, log_name) = load_log(args.log.as_deref(), &resolved)?;
     let job = Job {
@@ -249,17 +263,48 @@ pub fn run(args: &CalibrateArgs) -> Result<ExitCode, CliError> {
         || resolved.source.display_name(),
         |p| p.display().to_string(),
     );
-    let (c, file_text) =
+    let (calibration, text) =
         calibrate::calibrate_to_text(&resolved.source.text, &out_name, &job, &provenance)
             .map_err(CliError::Usage)?;
+    Ok(Prepared {
+        resolved,
+        log_name,
+        calibration,
+        text,
+    })
+}
+
+/// The mission's `site.dive_logs` are relative to its folder; a calibrated copy written into
+/// another folder may no longer find them. Says so on standard error (the file is still valid).
+fn warn_if_logs_do_not_resolve(path: &std::path::Path, text: &str) {
+    let shown = path.display().to_string();
+    let Ok(m) = crate::mission::parse(text, &shown) else {
+        return;
+    };
+    let source = crate::mission::load::Source {
+        path: Some(path.to_path_buf()),
+        text: text.to_string(),
+    };
+    if let Err(e) = crate::divelog::load_for_mission(&m, &source) {
+        eprintln!(
+            "lander: warning: {shown}: its site.dive_logs do not resolve from its folder ({e}); \
+             edit the paths or write it beside the original"
+        );
+    }
+}
+
+/// Runs `calibrate`.
+pub fn run(args: &CalibrateArgs) -> Result<ExitCode, CliError> {
+    let p = prepare(args)?;
     let written = match &args.write {
         Some(path) => {
-            write_atomic(path, file_text.as_bytes()).map_err(CliError::Output)?;
+            write_atomic(path, p.text.as_bytes()).map_err(CliError::Output)?;
+            warn_if_logs_do_not_resolve(path, &p.text);
             Some(path.display().to_string())
         }
         None => None,
     };
-    let r = report(&resolved, &log_name, &c, written);
+    let r = report(&p.resolved, &p.log_name, &p.calibration, written);
     let out = match args.format {
         TextJson::Text => text(&r),
         TextJson::Json => {

@@ -157,7 +157,7 @@ pub fn text(r: &CompareReport) -> String {
     };
     line(format!("Mission        {} ({})", r.mission, r.mission_file));
     line(format!("Log            {} ({} fixes)", r.log, r.fixes));
-    line(format!("Drag scale     {}", r.drag_scale));
+    line(format!("Drag scale     {:?}", r.drag_scale));
     line(format!(
         "RMS error      {:.1} m (model - log at the {} fixes)",
         r.rms_error_m, r.fixes
