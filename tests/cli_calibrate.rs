@@ -216,6 +216,33 @@ fn calibrate_refusals_exit_2_and_write_nothing() {
             "few.csv has 2 fixes; fitting drag+added-mass needs at least 3",
         ));
     assert!(!out.exists());
+    // A log the design cannot follow: the lander never leaves the surface.
+    let flat = write(
+        dir.path(),
+        "flat.csv",
+        "time_min,depth_m\n0,0\n10,0\n20,0\n",
+    );
+    lander()
+        .args(["calibrate", "--log", &flat, "--write", &out_s])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains(
+            "drag scale runs to the edge of its allowed range",
+        ));
+    // A log deeper than the site: the model sits on the seabed at every fix whatever the drag.
+    let deep = write(
+        dir.path(),
+        "deep.csv",
+        "time_min,depth_m\n0,0\n10,3000\n20,9000\n30,12000\n",
+    );
+    lander()
+        .args(["calibrate", "--log", &deep, "--write", &out_s])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains(
+            "drag scale is not determined by this log",
+        ));
+    assert!(!out.exists());
     // A mission without dive logs and no --log.
     let plain = mission_without_logs(dir.path());
     lander()

@@ -6,7 +6,8 @@
 //! A free-fall lander accelerates for a few seconds and then sinks at an almost constant speed,
 //! so the steady part of a log is the longest run of fixes that lie on a straight line in
 //! (time, depth). [`detect_steady`] takes every run of at least [`STEADY_MIN_FIXES`] consecutive
-//! fixes before the log reaches the seabed, fits a straight line to it by least squares (its
+//! fixes before the log reaches the seabed (a dense log first thinned to fixes at least
+//! [`STEADY_MIN_INTERVAL_S`] apart), fits a straight line to it by least squares (its
 //! slope is the run's speed), and accepts the run when the speed of each of its intervals
 //! (between neighbouring fixes) lies within ±[`STEADY_TOLERANCE`] of that slope. The longest
 //! accepted run in time wins (ties: more fixes, then the earlier). Because the least-squares slope
@@ -29,6 +30,10 @@ pub const STEADY_MIN_FIXES: usize = 3;
 
 /// How far, as a fraction, each interval's speed may stray from a steady segment's fitted speed.
 pub const STEADY_TOLERANCE: f64 = 0.2;
+
+/// Shortest interval between the fixes the steady-segment detection compares, s; closer fixes of
+/// a dense log are thinned out first.
+pub const STEADY_MIN_INTERVAL_S: f64 = 60.0;
 
 /// A log fix deeper than this fraction of the site depth is on the seabed.
 pub const SEABED_FRACTION: f64 = 0.99;
@@ -183,9 +188,32 @@ pub fn model_descent(mission: &Mission, design: &Design, depth_m: f64) -> Descen
     physics::simulate(mission, design, depth_m, MODEL_SAMPLE_INTERVAL_S)
 }
 
+/// Simulates like [`model_descent`] but only as far as `until_s` (or the mission's time limit,
+/// whichever is first): all a comparison at logged times needs, and bounded by the log's
+/// length however slow a trial model is.
+pub fn model_descent_until(
+    mission: &Mission,
+    design: &Design,
+    depth_m: f64,
+    until_s: f64,
+) -> Descent {
+    let heave = physics::lander::Heave::new(mission, design);
+    let limit_s = mission.simulation.max_time_h * 3600.0;
+    physics::descent::simulate(
+        &heave,
+        mission.simulation.tolerance,
+        &physics::SimOptions {
+            depth_m,
+            max_time_s: limit_s.min(until_s.max(0.0) + 2.0 * MODEL_SAMPLE_INTERVAL_S),
+            sample_interval_s: MODEL_SAMPLE_INTERVAL_S,
+        },
+    )
+}
+
 /// The model's depth at every fix of `log`, m.
 pub fn model_depths_m(mission: &Mission, design: &Design, depth_m: f64, log: &DiveLog) -> Vec<f64> {
-    let descent = model_descent(mission, design, depth_m);
+    let until_s = log.points.last().map_or(0.0, |p| p.t_s);
+    let descent = model_descent_until(mission, design, depth_m, until_s);
     log.points
         .iter()
         .map(|p| depth_at_m(&descent.samples, p.t_s))
@@ -232,7 +260,17 @@ fn seabed_index(log: &DiveLog, site_depth_m: f64) -> Option<usize> {
 /// module documentation); `None` when no run qualifies.
 pub fn detect_steady(log: &DiveLog, site_depth_m: f64) -> Option<SteadySegment> {
     let end = seabed_index(log, site_depth_m).unwrap_or(log.points.len());
-    let pts = &log.points[..end];
+    // Thin dense logs so that each interval spans at least STEADY_MIN_INTERVAL_S: ranging noise
+    // of a metre or two swamps the speed over one second, not over a minute.
+    let mut pts: Vec<crate::divelog::LogPoint> = Vec::new();
+    for p in &log.points[..end] {
+        if pts
+            .last()
+            .is_none_or(|last| p.t_s - last.t_s >= STEADY_MIN_INTERVAL_S)
+        {
+            pts.push(*p);
+        }
+    }
     let ratio_max = (1.0 + STEADY_TOLERANCE) / (1.0 - STEADY_TOLERANCE);
     let mut best: Option<(f64, usize, usize, usize, f64)> = None; // (duration, fixes, i, j, v)
     for i in 0..pts.len() {
@@ -265,12 +303,15 @@ pub fn detect_steady(log: &DiveLog, site_depth_m: f64) -> Option<SteadySegment> 
             }
         }
     }
-    best.map(|(_, fixes, i, j, v)| SteadySegment {
+    let (_, _, i, j, _) = best?;
+    // Speed and fix count over every fix of the run, not only the thinned ones.
+    let window = Window {
         start_min: pts[i].t_s / 60.0,
         end_min: pts[j].t_s / 60.0,
-        fixes,
-        velocity_m_s: v,
+    };
+    window_steady(log, window).ok().map(|s| SteadySegment {
         detected: true,
+        ..s
     })
 }
 
@@ -465,6 +506,40 @@ mod tests {
         assert_eq!(depth_at_m(&samples, 99.0), 28.0);
         assert_eq!(depth_at_m(&samples, -1.0), 0.0);
         assert_eq!(depth_at_m(&[], 3.0), 0.0);
+    }
+
+    #[test]
+    fn dense_noisy_log_is_thinned_before_detection() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        // One fix a second at 0.8 m/s with ±3 m ranging noise, 30 s of acceleration first.
+        let points: Vec<LogPoint> = (0..4000)
+            .map(|t| {
+                let t_s = f64::from(t);
+                let z = if t_s < 30.0 {
+                    0.4 * t_s * t_s / 30.0
+                } else {
+                    12.0 + 0.8 * (t_s - 30.0)
+                };
+                let noise = if t == 0 {
+                    0.0
+                } else {
+                    6.0 * (rng.random::<f64>() - 0.5)
+                };
+                LogPoint {
+                    t_s,
+                    depth_m: (z + noise).max(0.0),
+                }
+            })
+            .collect();
+        let log = DiveLog {
+            name: "dense".into(),
+            points,
+        };
+        let s = detect_steady(&log, 5133.0).expect("detected");
+        assert!((s.velocity_m_s - 0.8).abs() < 0.005, "{}", s.velocity_m_s);
+        assert!(s.end_min - s.start_min > 60.0, "{s:?}");
+        assert!(s.fixes > 3000, "{s:?}");
     }
 
     #[test]

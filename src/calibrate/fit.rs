@@ -2,8 +2,9 @@
 //! mass) that makes the model's depth match the log at every logged time.
 //!
 //! The fit is Levenberg–Marquardt on the residuals `model depth − logged depth` at the fixes,
-//! with a central-difference Jacobian. Parameters are handled relative to their starting values
-//! so that a drag scale near 1 and an added mass of thousands of kg weigh alike. The fit is
+//! with a central-difference Jacobian. The parameters are fitted as logarithms relative to their
+//! starting values, so they stay positive and a drag scale near 1 and an added mass of thousands
+//! of kg weigh alike. The fit is
 //! refused (never silently returned) when it does not converge within [`MAX_ITERATIONS`], when
 //! the normal matrix is numerically singular (condition number above [`MAX_CONDITION`]), when a
 //! parameter's standard error exceeds [`MAX_RELATIVE_STD_ERROR`] of its value (the log does not
@@ -24,13 +25,13 @@ pub const MAX_CONDITION: f64 = 1e10;
 /// Largest accepted standard error of a fitted parameter, as a fraction of its value.
 pub const MAX_RELATIVE_STD_ERROR: f64 = 0.5;
 
-/// Relative step of the central-difference Jacobian.
+/// Step of the central-difference Jacobian in the log-parameters (a relative step).
 const JACOBIAN_STEP: f64 = 1e-4;
 
 /// Converged when an iteration lowers the cost by less than this fraction and the step is small.
 const COST_TOLERANCE: f64 = 1e-12;
 
-/// Converged when every relative parameter moves less than this in an accepted step.
+/// Converged when every log-parameter moves less than this in an accepted step.
 const STEP_TOLERANCE: f64 = 1e-9;
 
 /// Significant digits the fitted values are rounded to before they are written and judged, so a
@@ -180,12 +181,12 @@ pub fn round_significant(x: f64, digits: i32) -> f64 {
     (x * factor).round() / factor
 }
 
-/// The mission with relative parameters `x` applied to the starting values `p0`.
+/// The mission with parameters `p0·exp(x)` (x: logarithms relative to the starting values `p0`).
 fn with_parameters(base: &Mission, fit: FitKind, p0: &[f64], x: &DVector<f64>) -> Mission {
     let mut m = base.clone();
-    m.drag.scale = p0[0] * x[0];
+    m.drag.scale = p0[0] * x[0].exp();
     if fit == FitKind::DragAddedMass {
-        m.lander.added_mass_kg = p0[1] * x[1];
+        m.lander.added_mass_kg = p0[1] * x[1].exp();
     }
     m
 }
@@ -200,10 +201,12 @@ fn residuals(
     p0: &[f64],
     x: &DVector<f64>,
 ) -> Option<DVector<f64>> {
-    if x.iter().any(|v| !v.is_finite() || *v <= 0.0) {
+    if x.iter().any(|v| !v.is_finite()) {
         return None;
     }
     let m = with_parameters(base, fit, p0, x);
+    // A trial outside the mission's allowed ranges (e.g. drag.scale >= 100) is not physical.
+    crate::mission::validate::mission(&m).ok()?;
     let model = compare::model_depths_m(&m, design, depth_m, log);
     Some(DVector::from_iterator(
         model.len(),
@@ -261,13 +264,13 @@ pub fn calibrate(
         iterations,
         reason,
     };
-    let mut x = DVector::from_element(n_par, 1.0);
+    let mut x = DVector::from_element(n_par, 0.0);
     let mut r =
         res(&x).ok_or_else(|| not_converged(0, "the starting values are not physical".into()))?;
     let mut cost = r.norm_squared();
     let mut lambda = 1e-3;
     let mut iterations = 0;
-    let mut jac = jacobian(&res, &x, &r).ok_or_else(|| {
+    let mut jac = jacobian(&res, &x, &r).map(|j| j.0).ok_or_else(|| {
         not_converged(
             0,
             "the model cannot be evaluated near the starting values".into(),
@@ -300,7 +303,7 @@ pub fn calibrate(
                     converged = true;
                     break;
                 }
-                jac = jacobian(&res, &x, &r).ok_or_else(|| {
+                jac = jacobian(&res, &x, &r).map(|j| j.0).ok_or_else(|| {
                     not_converged(
                         iterations,
                         "the model cannot be evaluated near the fit".into(),
@@ -327,7 +330,7 @@ pub fn calibrate(
         )
         .into());
     }
-    let jac = jacobian(&res, &x, &r).ok_or_else(|| {
+    let (jac, at_limit) = jacobian(&res, &x, &r).ok_or_else(|| {
         not_converged(
             iterations,
             "the model cannot be evaluated at the fit".into(),
@@ -339,6 +342,36 @@ pub fn calibrate(
         fit: fit.name(),
         reason,
     };
+    if let Some(k) = at_limit.iter().position(|l| *l) {
+        let name = ["drag scale", "added mass"][k];
+        return Err(ill(format!(
+            "the {name} runs to the edge of its allowed range (fitted {}); the log does not look \
+             like a descent of this design (RMS {:.1} m there)",
+            round_significant(p0[k] * x[k].exp(), SIGNIFICANT_DIGITS),
+            (cost / fixes as f64).sqrt()
+        ))
+        .into());
+    }
+    let hints = [
+        " (does the log belong to this design and site depth?)",
+        "; the added mass shows only while the lander accelerates, in the first seconds, so a log \
+         needs fixes there",
+    ];
+    let norms: Vec<f64> = jac.column_iter().map(|c| c.norm()).collect();
+    let largest = norms.iter().copied().fold(0.0_f64, f64::max);
+    if let Some(k) = norms
+        .iter()
+        .position(|n| largest == 0.0 || *n <= 1e-6 * largest)
+    {
+        return Err(ill(format!(
+            "the {} is not determined by this log: the depths at its fixes do not change with it \
+             near the fit (fitted {}){}",
+            ["drag scale", "added mass"][k],
+            round_significant(p0[k] * x[k].exp(), SIGNIFICANT_DIGITS),
+            hints[k]
+        ))
+        .into());
+    }
     let eig = jtj.clone().symmetric_eigen();
     let (emin, emax) = eig
         .eigenvalues
@@ -372,8 +405,9 @@ pub fn calibrate(
     ];
     let mut std_errors = Vec::with_capacity(n_par);
     for i in 0..n_par {
-        let value = p0[i] * x[i];
-        let rel = (sigma2 * inverse[(i, i)]).max(0.0).sqrt() / x[i];
+        let value = p0[i] * x[i].exp();
+        // x is the logarithm of the parameter over its start: its error is the relative error.
+        let rel = (sigma2 * inverse[(i, i)]).max(0.0).sqrt();
         if rel.is_nan() || rel > MAX_RELATIVE_STD_ERROR {
             let (name, unit, hint) = names[i];
             return Err(ill(format!(
@@ -384,11 +418,11 @@ pub fn calibrate(
             ))
             .into());
         }
-        std_errors.push(rel * p0[i] * x[i]);
+        std_errors.push(rel * value);
     }
-    let drag_scale = round_significant(p0[0] * x[0], SIGNIFICANT_DIGITS);
+    let drag_scale = round_significant(p0[0] * x[0].exp(), SIGNIFICANT_DIGITS);
     let added_mass_kg = if fit == FitKind::DragAddedMass {
-        round_significant(p0[1] * x[1], SIGNIFICANT_DIGITS)
+        round_significant(p0[1] * x[1].exp(), SIGNIFICANT_DIGITS)
     } else {
         mission.lander.added_mass_kg
     };
@@ -415,29 +449,37 @@ pub fn calibrate(
     })
 }
 
-/// Central-difference Jacobian of `res` at `x` (relative parameters); `None` if the model cannot
-/// be evaluated at a probe.
+/// Central-difference Jacobian of `res` at `x` (relative parameters), one-sided where a probe
+/// leaves the physical range, with a flag per parameter saying it did (the parameter sits at
+/// the edge of its allowed range); `None` if the model cannot be evaluated on either side.
 fn jacobian(
     res: &impl Fn(&DVector<f64>) -> Option<DVector<f64>>,
     x: &DVector<f64>,
     r: &DVector<f64>,
-) -> Option<DMatrix<f64>> {
+) -> Option<(DMatrix<f64>, Vec<bool>)> {
     let mut j = DMatrix::zeros(r.len(), x.len());
+    let mut at_limit = vec![false; x.len()];
     for k in 0..x.len() {
-        let h = JACOBIAN_STEP * x[k].abs().max(1e-3);
+        let h = JACOBIAN_STEP;
         let mut up = x.clone();
         up[k] += h;
         let mut down = x.clone();
         down[k] -= h;
-        // Central differences; one-sided where the backward probe leaves the physical range
-        // (a parameter fitted close to zero).
-        let column = match res(&down) {
-            Some(rd) => (res(&up)? - rd) / (2.0 * h),
-            None => (res(&up)? - r) / h,
+        let column = match (res(&up), res(&down)) {
+            (Some(ru), Some(rd)) => (ru - rd) / (2.0 * h),
+            (Some(ru), None) => {
+                at_limit[k] = true;
+                (ru - r) / h
+            }
+            (None, Some(rd)) => {
+                at_limit[k] = true;
+                (r - rd) / h
+            }
+            (None, None) => return None,
         };
         j.set_column(k, &column);
     }
-    Some(j)
+    Some((j, at_limit))
 }
 
 #[cfg(test)]

@@ -148,6 +148,11 @@ fn opt(v: Option<f64>, decimals: usize, unit: &str) -> String {
     v.map_or_else(|| "n/a".to_string(), |v| format!("{v:.decimals$} {unit}"))
 }
 
+/// Minutes to a tenth, without a trailing `.0`.
+fn tenths(min: f64) -> f64 {
+    (min * 10.0).round() / 10.0
+}
+
 /// The text rendering.
 pub fn text(r: &CompareReport) -> String {
     let mut out = String::new();
@@ -170,8 +175,8 @@ pub fn text(r: &CompareReport) -> String {
         Some(s) => line(format!(
             "Steady speed   {:.3} m/s observed ({}-{} min, {} fixes, {}); model terminal {}",
             s.velocity_m_s,
-            s.start_min,
-            s.end_min,
+            tenths(s.start_min),
+            tenths(s.end_min),
             s.fixes,
             if s.detected { "detected" } else { "--window" },
             opt(r.model_terminal_velocity_m_s, 3, "m/s")
