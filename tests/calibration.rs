@@ -99,6 +99,7 @@ fn calibrated_mission_loads_keeps_comments_and_round_trips_through_save() {
         depth_m: m.site.depth_m,
         log: &logs[0],
         fit: calibrate::FitKind::Drag,
+        options: calibrate::FitOptions::default(),
     };
     let prov = calibrate::Provenance {
         base_file: CALIBRATED.into(),

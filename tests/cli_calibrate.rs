@@ -216,6 +216,15 @@ fn calibrate_refusals_exit_2_and_write_nothing() {
             "few.csv has 2 fixes; fitting drag+added-mass needs at least 3",
         ));
     assert!(!out.exists());
+    lander()
+        .args(["calibrate", "--max-iterations", "1", "--write", &out_s])
+        .assert()
+        .code(2)
+        .stderr(
+            predicate::str::contains("did not converge in 1 iterations")
+                .and(predicate::str::contains("nothing written")),
+        );
+    assert!(!out.exists());
     // A log the design cannot follow: the lander never leaves the surface.
     let flat = write(
         dir.path(),

@@ -214,6 +214,21 @@ fn residuals(
     ))
 }
 
+/// Settings of the Levenberg–Marquardt iteration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FitOptions {
+    /// Most iterations before the fit is declared non-converging.
+    pub max_iterations: usize,
+}
+
+impl Default for FitOptions {
+    fn default() -> Self {
+        FitOptions {
+            max_iterations: MAX_ITERATIONS,
+        }
+    }
+}
+
 /// Fits `fit` so that the model of `design` at `depth_m` follows `log`, starting from the
 /// mission's values (the drag scale from the one matching the observed steady speed when the log
 /// has a steady segment). Pure; a few dozen simulations.
@@ -223,6 +238,18 @@ pub fn calibrate(
     depth_m: f64,
     log: &DiveLog,
     fit: FitKind,
+) -> Result<Calibration, super::CalibrationError> {
+    calibrate_with(mission, design, depth_m, log, fit, FitOptions::default())
+}
+
+/// [`calibrate`] with explicit iteration settings.
+pub fn calibrate_with(
+    mission: &Mission,
+    design: &Design,
+    depth_m: f64,
+    log: &DiveLog,
+    fit: FitKind,
+    options: FitOptions,
 ) -> Result<Calibration, super::CalibrationError> {
     let before = compare::compare(mission, design, depth_m, log, None)?;
     let fixes = log.points.len();
@@ -244,7 +271,11 @@ pub fn calibrate(
     }
     let scale0 = before
         .steady_match_drag_scale
-        .filter(|s| s.is_finite() && *s > 0.0)
+        .filter(|s| {
+            let mut trial = mission.clone();
+            trial.drag.scale = *s;
+            crate::mission::validate::mission(&trial).is_ok()
+        })
         .unwrap_or(mission.drag.scale);
     let mut p0 = vec![scale0];
     if fit == FitKind::DragAddedMass {
@@ -277,7 +308,7 @@ pub fn calibrate(
         )
     })?;
     let mut converged = false;
-    while iterations < MAX_ITERATIONS {
+    while iterations < options.max_iterations {
         iterations += 1;
         let jtj = jac.transpose() * &jac;
         let g = jac.transpose() * &r;
@@ -603,6 +634,26 @@ mod tests {
         assert!(
             text.contains("ill-conditioned") || text.contains("did not converge"),
             "{text}"
+        );
+    }
+
+    #[test]
+    fn a_fit_cut_short_is_refused_as_not_converged() {
+        let m = embedded();
+        let log = divelog::parse(SEA_TRIAL_2021, "sea-trial-2021.csv").unwrap();
+        let e = calibrate_with(
+            &m,
+            &m.design,
+            m.site.depth_m,
+            &log,
+            FitKind::Drag,
+            FitOptions { max_iterations: 1 },
+        )
+        .unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("the drag fit to sea-trial-2021.csv did not converge in 1 iterations"),
+            "{e}"
         );
     }
 

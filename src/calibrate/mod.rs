@@ -10,7 +10,7 @@ pub mod compare;
 pub mod fit;
 
 pub use compare::{Comparison, Window, compare, log_rms_m};
-pub use fit::{Calibration, FitError, FitKind, calibrate};
+pub use fit::{Calibration, FitError, FitKind, FitOptions, calibrate, calibrate_with};
 
 use crate::divelog::DiveLog;
 use crate::mission::save::{self, Edit, SaveError};
@@ -157,6 +157,8 @@ pub struct Job<'a> {
     pub log: &'a DiveLog,
     /// What to fit.
     pub fit: FitKind,
+    /// Iteration settings.
+    pub options: FitOptions,
 }
 
 /// Calibrates `job` and returns the calibration with the calibrated file's text (made from
@@ -169,8 +171,15 @@ pub fn calibrate_to_text(
     job: &Job<'_>,
     provenance: &Provenance,
 ) -> Result<(Calibration, String), String> {
-    let c = calibrate(job.mission, &job.design, job.depth_m, job.log, job.fit)
-        .map_err(|e| e.to_string())?;
+    let c = calibrate_with(
+        job.mission,
+        &job.design,
+        job.depth_m,
+        job.log,
+        job.fit,
+        job.options,
+    )
+    .map_err(|e| e.to_string())?;
     let text =
         calibrated_text(base_text, file, job.mission, &c, provenance).map_err(|e| e.to_string())?;
     // The file must load back as the calibrated mission before anyone writes it.

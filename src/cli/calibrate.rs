@@ -60,6 +60,9 @@ pub struct CalibrateArgs {
     /// table recording where the calibration came from). Nothing is written if the fit fails.
     #[arg(long, value_name = "OUT.toml")]
     pub write: Option<PathBuf>,
+    /// Most Levenberg–Marquardt iterations; a fit that needs more is refused.
+    #[arg(long, value_name = "N", default_value_t = calibrate::fit::MAX_ITERATIONS)]
+    pub max_iterations: usize,
     /// Output format.
     #[arg(long, value_enum, default_value_t = TextJson::Text)]
     pub format: TextJson,
@@ -226,6 +229,9 @@ pub fn canonical_command(args: &CalibrateArgs) -> String {
         }
     }
     parts.push(format!("--fit {}", FitKind::from(args.fit).name()));
+    if args.max_iterations != calibrate::fit::MAX_ITERATIONS {
+        parts.push(format!("--max-iterations {}", args.max_iterations));
+    }
     parts.join(" ")
 }
 
@@ -253,6 +259,9 @@ pub fn prepare(args: &CalibrateArgs) -> Result<Prepared, CliError> {
         depth_m: resolved.depth_m,
         log: &log,
         fit: args.fit.into(),
+        options: calibrate::FitOptions {
+            max_iterations: args.max_iterations,
+        },
     };
     let provenance = Provenance {
         base_file: resolved.source.display_name(),
