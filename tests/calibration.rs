@@ -125,6 +125,12 @@ fn the_tui_calls_find_the_calibrated_model() {
     assert!(after * 5.0 <= before, "{before} -> {after}");
     let (shipped, _) = mission::load(Some(Path::new(CALIBRATED))).unwrap();
     assert_eq!(calibrated.drag, shipped.drag);
+    // And back: the calibrated file's pre-calibration model is the paper's.
+    let paper = calibrate::uncalibrated(&shipped).expect("it is calibrated");
+    assert_eq!(paper.drag, m.drag);
+    assert_eq!(paper.lander, m.lander);
+    assert_eq!(paper.model_fingerprint(), m.model_fingerprint());
+    assert!(calibrate::uncalibrated(&m).is_none());
 }
 
 /// The mesh study's rows for one mesh as a `velocity_m_s,force_n` table.

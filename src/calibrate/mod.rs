@@ -3,7 +3,9 @@
 //! tank tables ([`coeffs`]: Eq. 6/7, Eq. 9, Table 3). Pure: text and values in, values out.
 //!
 //! For the TUI: [`compare::log_rms_m`] gives the RMS error of a mission's descent against a
-//! log, and [`calibrated_mission`] the mission with its drag scale fitted to a log.
+//! log, [`compare::model_depths_m`] the model's depth at each fix, [`calibrated_mission`] the
+//! mission with its drag scale fitted to a log, and [`uncalibrated`] the paper's values back
+//! from a calibrated file.
 
 pub mod coeffs;
 pub mod compare;
@@ -39,6 +41,19 @@ pub fn calibrated_mission(mission: &Mission, log: &DiveLog) -> Result<Mission, C
         FitKind::Drag,
     )
     .map(|c| c.mission)
+}
+
+/// For a calibrated mission (one with a `[calibration]` table), the mission with the values it
+/// had before calibration (`drag.scale`, `lander.added_mass_kg` from the table) and without the
+/// table: the other side of the TUI's switch when the loaded file is the calibrated one.
+/// `None` for an uncalibrated mission.
+pub fn uncalibrated(mission: &Mission) -> Option<Mission> {
+    let record = mission.calibration.as_ref()?;
+    let mut m = mission.clone();
+    m.drag.scale = record.drag_scale_before;
+    m.lander.added_mass_kg = record.added_mass_before_kg;
+    m.calibration = None;
+    Some(m)
 }
 
 /// Where a calibration came from, as recorded in the calibrated file.
