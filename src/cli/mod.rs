@@ -2,6 +2,7 @@
 
 pub mod args;
 pub mod check;
+pub mod optimize;
 pub mod output;
 pub mod simulate;
 
@@ -50,6 +51,9 @@ pub enum Command {
     Simulate(simulate::SimulateArgs),
     /// Print the constraint checks; exit 0 if all pass, 1 if any fails, 2 on bad input.
     Check(check::CheckArgs),
+    /// Compute the Pareto set of descent time against subsidence (NSGA-II) and measure it
+    /// against the exact front; exit 1 if no design is feasible, 2 on bad input.
+    Optimize(optimize::OptimizeArgs),
 }
 
 /// Runs the parsed command line and returns the process exit code.
@@ -57,6 +61,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
     match cli.command {
         Some(Command::Simulate(a)) => simulate::run(&a),
         Some(Command::Check(a)) => check::run(&a),
+        Some(Command::Optimize(a)) => optimize::run(&a),
         None => simulate::run(&simulate::SimulateArgs::default_mission()),
     }
 }
