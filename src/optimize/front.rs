@@ -271,11 +271,11 @@ impl ExactFront {
             if k > 0.0 && d_ref > c {
                 a = a.max(k / (d_ref - c));
             }
-            if a > b || self.subsidence_at_time_mm(a) > d_ref {
+            if a > b {
                 continue;
             }
             if b > a {
-                area += (d_ref - c) * (b - a) - k * (b / a).ln();
+                area += ((d_ref - c) * (b - a) - k * (b / a).ln()).max(0.0);
             }
             // The step from this segment's end to the next segment's start (or the reference).
             let next = segs.get(i + 1).map_or(t_ref, |s| s.0.min(t_ref));
