@@ -250,7 +250,7 @@ fn cli_bad_settings_exit_2() {
         .assert()
         .code(2)
         .stderr(predicate::str::contains(
-            "--population = 3: must be at least 4",
+            "--population = 3: must be from 4 to 1000000",
         ));
     lander()
         .args(["optimize", "--evaluations", "0"])

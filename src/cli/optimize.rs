@@ -15,7 +15,7 @@ use crate::fsutil::write_atomic;
 use crate::mission::{self, Mission, validate};
 use crate::optimize::front::ExactFront;
 use crate::optimize::metrics::{self, Metrics};
-use crate::optimize::nsga2::{Progress, Settings};
+use crate::optimize::nsga2::{MAX_POPULATION, MIN_POPULATION, Progress, Settings};
 use crate::optimize::{
     self, OptimizeError, ParetoPoint, ParetoSet, decision, pareto_file, settings_of,
 };
@@ -30,7 +30,7 @@ pub struct OptimizeArgs {
     /// western-Pacific sea-trial site).
     #[arg(value_name = "MISSION")]
     pub mission: Option<PathBuf>,
-    /// Population size (at least 4). Default: the mission's `search.population` (paper: 100).
+    /// Population size (4 to 1 000 000). Default: the mission's `search.population` (paper: 100).
     #[arg(long, value_name = "P")]
     pub population: Option<usize>,
     /// Evaluation budget, initial population included (at least 1). Default: the mission's
@@ -280,9 +280,9 @@ pub fn run(args: &OptimizeArgs) -> Result<ExitCode, CliError> {
     }
     let mut settings: Settings = settings_of(&mission);
     if let Some(p) = args.population {
-        if p < 4 {
+        if !(MIN_POPULATION..=MAX_POPULATION).contains(&p) {
             return Err(CliError::Usage(format!(
-                "--population = {p}: must be at least 4"
+                "--population = {p}: must be from {MIN_POPULATION} to {MAX_POPULATION}"
             )));
         }
         settings.population = p;

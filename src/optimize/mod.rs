@@ -8,7 +8,8 @@
 //! - [`decision`]: choosing from a set (knee point, nearest to a target).
 //! - [`pareto_file`]: the Pareto CSV with its provenance, and the shipped sets.
 //!
-//! The one call for a mission: [`optimize`] (about 3 ms in release for the paper's 100 × 10 000).
+//! The one call for a mission: [`optimize`] (about 5 ms in release for the paper's 100 × 10 000
+//! on the 2-core development machine; `cargo bench --bench optimize`).
 
 pub mod decision;
 pub mod front;
@@ -166,7 +167,7 @@ pub fn point_of(mission: &Mission, design: Design) -> Option<ParetoPoint> {
 /// after every generation. Pure and deterministic: a seed gives the same set on every machine.
 ///
 /// For a changed depth, set `mission.site.depth_m` on a copy and call this again; the paper's
-/// settings take about 3 ms in a release build.
+/// settings take about 5 ms in a release build (about 0.5 µs per evaluation).
 pub fn optimize(
     mission: &Mission,
     settings: &nsga2::Settings,

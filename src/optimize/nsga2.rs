@@ -123,8 +123,8 @@ impl Settings {
 /// Why a run could not start.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum Nsga2Error {
-    /// The population is too small for tournaments and crowding.
-    #[error("population = {0}: must be at least 4")]
+    /// The population is too small for tournaments and crowding, or too large to hold.
+    #[error("population = {0}: must be from {MIN_POPULATION} to {MAX_POPULATION}")]
     Population(usize),
     /// The budget is empty.
     #[error("evaluations = 0: must be at least 1")]
@@ -213,6 +213,12 @@ impl Outcome {
 }
 
 const NONE: u32 = u32::MAX;
+
+/// Smallest population accepted.
+pub const MIN_POPULATION: usize = 4;
+/// Largest population accepted (two generations of it must fit in memory and in `u32`
+/// indices).
+pub const MAX_POPULATION: usize = 1_000_000;
 
 /// A population in flat arrays: individual `i` owns `x[i*nv..]`, `f[i*no..]`, `g[i*nc..]`.
 struct Pool {
@@ -720,7 +726,7 @@ fn mutate(y: &mut f64, (lo, hi): (f64, f64), eta: f64, rng: &mut Random) {
 }
 
 fn check(settings: &Settings, variables: &[Variable], objectives: usize) -> Result<(), Nsga2Error> {
-    if settings.population < 4 {
+    if !(MIN_POPULATION..=MAX_POPULATION).contains(&settings.population) {
         return Err(Nsga2Error::Population(settings.population));
     }
     if settings.evaluations == 0 {
@@ -904,7 +910,13 @@ pub fn run<P: Problem + ?Sized>(
                 break;
             }
             let s = pool.solution(i);
-            if !front.iter().any(|o| o.x == s.x) {
+            // Equal designs have equal objectives, so they sit together in this order.
+            let twin = front
+                .iter()
+                .rev()
+                .take_while(|o| o.objectives == s.objectives)
+                .any(|o| o.x == s.x);
+            if !twin {
                 front.push(s);
             }
         }

@@ -21,7 +21,7 @@
 
 use super::nsga2::{Problem, Variable};
 use crate::mission::{Design, Mission};
-use crate::physics::{lander, steady};
+use crate::physics::steady;
 
 /// Index of the sphere count among the variables.
 pub const SPHERES: usize = 0;
@@ -103,13 +103,6 @@ impl Problem for LanderProblem<'_> {
         objectives.copy_from_slice(&f);
         violations.copy_from_slice(&g);
     }
-}
-
-/// Whether the plate-factor fit covers the whole plate range searched (else designs near the
-/// ends are extrapolated; Eq. 9 was fitted on 0.8-1.2 m²).
-pub fn plate_range_in_fit(mission: &Mission) -> bool {
-    lander::plate_area_in_fit(mission, mission.search.plate_area_min_m2)
-        && lander::plate_area_in_fit(mission, mission.search.plate_area_max_m2)
 }
 
 #[cfg(test)]
