@@ -418,6 +418,11 @@ fn a_changed_depth_moves_the_front() {
     assert!(q.hypervolume_ratio >= 0.99, "{}", q.hypervolume_ratio);
     assert_eq!(set.provenance.model_fingerprint, m.model_fingerprint());
     assert!(pareto_file::shipped_for(&m).is_none());
+    assert_eq!(optimize::set_for(&m).unwrap(), set);
+    assert_eq!(
+        optimize::set_for(&paper()).unwrap(),
+        pareto_file::shipped_for(&paper()).unwrap()
+    );
     // Deeper water needs a faster lander for the same time limit.
     assert!(front.segments[0].min_m_s > ExactFront::of(&paper()).unwrap().segments[0].min_m_s);
 }

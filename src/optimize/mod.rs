@@ -214,3 +214,14 @@ pub fn optimize(
         provenance: Provenance::of(mission, settings),
     })
 }
+
+/// The Pareto set for `mission` as it stands (the TUI's call after an edit): the shipped set
+/// when one matches it (same name and model fingerprint), else a fresh run with the mission's
+/// own settings at its site depth (about 5 ms in release). To use another depth, set
+/// `site.depth_m` on a copy of the mission first.
+pub fn set_for(mission: &Mission) -> Result<ParetoSet, OptimizeError> {
+    match pareto_file::shipped_for(mission) {
+        Some(set) => Ok(set),
+        None => optimize(mission, &settings_of(mission), |_| {}),
+    }
+}

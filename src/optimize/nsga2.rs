@@ -1060,6 +1060,77 @@ mod tests {
         assert_eq!(s.selected, vec![0, 1, 2, 4]);
     }
 
+    /// Thinning from scratch: recompute every crowding distance over the members left, drop the
+    /// smallest (ties: first position), repeat. The ranges stay those of the whole front.
+    fn thin_naively(pool: &Pool, front: &[u32], remove: usize) -> Vec<u32> {
+        let (n, m) = (front.len(), pool.no);
+        let f = |p: usize, j: usize| pool.f(front[p] as usize)[j];
+        let ranges: Vec<f64> = (0..m)
+            .map(|j| {
+                let v: Vec<f64> = (0..n).map(|p| f(p, j)).collect();
+                v.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+                    - v.iter().copied().fold(f64::INFINITY, f64::min)
+            })
+            .collect();
+        let mut alive: Vec<usize> = (0..n).collect();
+        for _ in 0..remove {
+            let mut dist = vec![0.0; n];
+            for &p in &alive {
+                let mut d = 0.0;
+                for j in 0..m {
+                    if ranges[j] <= 0.0 {
+                        continue;
+                    }
+                    let mut order = alive.clone();
+                    order.sort_by(|&a, &b| f(a, j).total_cmp(&f(b, j)).then(a.cmp(&b)));
+                    let r = order.iter().position(|&q| q == p).unwrap();
+                    if r == 0 || r + 1 == order.len() {
+                        d = f64::INFINITY;
+                        break;
+                    }
+                    d += (f(order[r + 1], j) - f(order[r - 1], j)) / ranges[j];
+                }
+                dist[p] = d;
+            }
+            let worst = *alive
+                .iter()
+                .min_by(|&&a, &&b| dist[a].total_cmp(&dist[b]).then(a.cmp(&b)))
+                .unwrap();
+            alive.retain(|&p| p != worst);
+        }
+        alive.iter().map(|&p| front[p]).collect()
+    }
+
+    #[test]
+    fn incremental_thinning_matches_thinning_from_scratch() {
+        let mut rng = Random(ChaCha8Rng::seed_from_u64(5));
+        for (m, n, remove) in [
+            (2usize, 40usize, 20usize),
+            (3, 30, 12),
+            (3, 12, 9),
+            (4, 25, 10),
+        ] {
+            // Points on the simplex x1 + … + xm = 1: mutually non-dominated.
+            let mut pts: Vec<Vec<f64>> = Vec::new();
+            for _ in 0..n {
+                let mut v: Vec<f64> = (0..m).map(|_| -rng.unit().max(1e-12).ln()).collect();
+                let sum: f64 = v.iter().sum();
+                v.iter_mut().for_each(|x| *x /= sum);
+                pts.push(v);
+            }
+            let refs: Vec<(&[f64], f64)> = pts.iter().map(|v| (v.as_slice(), 0.0)).collect();
+            let pool = pool_of(&refs);
+            let mut s = Sorter::default();
+            s.sort(&pool);
+            assert_eq!(s.nfronts, 1);
+            let front = s.fronts[0].clone();
+            s.selected.clear();
+            s.selected_crowd.clear();
+            s.select_front(&pool, &front, remove);
+            assert_eq!(s.selected, thin_naively(&pool, &front, remove), "m = {m}");
+        }
+    }
+
     /// A small constrained problem (Deb's CONSTR): x1 in [0.1, 1], x2 in [0, 5].
     struct Constr;
     impl Problem for Constr {
