@@ -1077,8 +1077,8 @@ mod tests {
             let mut dist = vec![0.0; n];
             for &p in &alive {
                 let mut d = 0.0;
-                for j in 0..m {
-                    if ranges[j] <= 0.0 {
+                for (j, &range) in ranges.iter().enumerate() {
+                    if range <= 0.0 {
                         continue;
                     }
                     let mut order = alive.clone();
@@ -1088,7 +1088,7 @@ mod tests {
                         d = f64::INFINITY;
                         break;
                     }
-                    d += (f(order[r + 1], j) - f(order[r - 1], j)) / ranges[j];
+                    d += (f(order[r + 1], j) - f(order[r - 1], j)) / range;
                 }
                 dist[p] = d;
             }
