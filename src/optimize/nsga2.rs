@@ -21,8 +21,7 @@
 //! Every evaluated individual counts against the budget, the initial population included. The
 //! hot loop allocates nothing: the population lives in flat arrays reused every generation.
 
-use std::cmp::{Ordering, Reverse};
-use std::collections::BinaryHeap;
+use std::cmp::Ordering;
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -330,10 +329,11 @@ struct Sorter {
     next: Vec<u32>,
     ranges: Vec<f64>,
     dist: Vec<f64>,
-    stamp: Vec<u32>,
+    values: Vec<f64>,
     alive: Vec<bool>,
     duplicate: Vec<bool>,
-    heap: BinaryHeap<Reverse<(u64, u32, u32)>>,
+    heap: Vec<u32>,
+    slot: Vec<u32>,
     selected: Vec<u32>,
     selected_crowd: Vec<f64>,
 }
@@ -425,14 +425,14 @@ impl Sorter {
         }
     }
 
-    /// Crowding distance of position `p` of the front being thinned.
-    fn distance(&self, pool: &Pool, front: &[u32], p: usize) -> f64 {
+    /// Crowding distance of position `p` of the front being thinned (`m` objectives).
+    fn distance(&self, m: usize, p: usize) -> f64 {
         if self.duplicate[p] {
             return 0.0;
         }
-        let n = front.len();
+        let n = self.duplicate.len();
         let mut d = 0.0;
-        for j in 0..pool.no {
+        for j in 0..m {
             if self.ranges[j] <= 0.0 {
                 continue;
             }
@@ -440,10 +440,56 @@ impl Sorter {
             if a == NONE || b == NONE {
                 return f64::INFINITY;
             }
-            d += (pool.f(front[b as usize] as usize)[j] - pool.f(front[a as usize] as usize)[j])
+            d += (self.values[b as usize * m + j] - self.values[a as usize * m + j])
                 / self.ranges[j];
         }
         d
+    }
+
+    /// Heap order of positions: smaller crowding distance first, then lower position.
+    #[inline]
+    fn before(&self, a: u32, b: u32) -> bool {
+        match self.dist[a as usize].total_cmp(&self.dist[b as usize]) {
+            Ordering::Less => true,
+            Ordering::Equal => a < b,
+            Ordering::Greater => false,
+        }
+    }
+
+    /// Restores the heap below index `i` (a distance only grows when a neighbour goes, so an
+    /// updated entry only ever moves down).
+    fn sift_down(&mut self, mut i: usize) {
+        let n = self.heap.len();
+        loop {
+            let (l, r) = (2 * i + 1, 2 * i + 2);
+            let mut least = i;
+            if l < n && self.before(self.heap[l], self.heap[least]) {
+                least = l;
+            }
+            if r < n && self.before(self.heap[r], self.heap[least]) {
+                least = r;
+            }
+            if least == i {
+                return;
+            }
+            self.heap.swap(i, least);
+            self.slot[self.heap[i] as usize] = i as u32;
+            self.slot[self.heap[least] as usize] = least as u32;
+            i = least;
+        }
+    }
+
+    /// Removes and returns the position with the least crowding distance.
+    fn pop_least(&mut self) -> u32 {
+        let top = self.heap[0];
+        let last = self.heap.len() - 1;
+        self.heap.swap(0, last);
+        self.heap.pop();
+        if !self.heap.is_empty() {
+            self.slot[self.heap[0] as usize] = 0;
+            self.sift_down(0);
+        }
+        top
     }
 
     /// Appends `front` to the selection, removing `remove` of its members by crowding distance
@@ -501,32 +547,28 @@ impl Sorter {
         self.duplicate.extend(
             (0..n).map(|p| p > 0 && pool.f(front[p] as usize) == pool.f(front[p - 1] as usize)),
         );
+        self.values.clear();
+        for &i in front {
+            self.values.extend_from_slice(pool.f(i as usize));
+        }
         self.dist.clear();
         for p in 0..n {
-            let d = self.distance(pool, front, p);
+            let d = self.distance(m, p);
             self.dist.push(d);
         }
         self.alive.clear();
         self.alive.resize(n, true);
         if remove > 0 {
-            self.stamp.clear();
-            self.stamp.resize(n, 0);
             self.heap.clear();
-            let key = |d: f64| if d.is_nan() { 0 } else { d.to_bits() };
-            for p in 0..n {
-                self.heap.push(Reverse((key(self.dist[p]), p as u32, 0)));
+            self.heap.extend(0..n as u32);
+            self.slot.clear();
+            self.slot.extend(0..n as u32);
+            for i in (0..n / 2).rev() {
+                self.sift_down(i);
             }
-            let mut removed = 0;
-            while removed < remove {
-                let Some(Reverse((_, p, s))) = self.heap.pop() else {
-                    break;
-                };
-                let p = p as usize;
-                if !self.alive[p] || s != self.stamp[p] {
-                    continue;
-                }
+            for _ in 0..remove.min(n) {
+                let p = self.pop_least() as usize;
                 self.alive[p] = false;
-                removed += 1;
                 for j in 0..m {
                     let (a, b) = (self.prev[j * n + p], self.next[j * n + p]);
                     if a != NONE {
@@ -538,14 +580,10 @@ impl Sorter {
                 }
                 for j in 0..m {
                     for q in [self.prev[j * n + p], self.next[j * n + p]] {
-                        if q == NONE {
-                            continue;
+                        if q != NONE {
+                            self.dist[q as usize] = self.distance(m, q as usize);
+                            self.sift_down(self.slot[q as usize] as usize);
                         }
-                        let q = q as usize;
-                        self.dist[q] = self.distance(pool, front, q);
-                        self.stamp[q] += 1;
-                        self.heap
-                            .push(Reverse((key(self.dist[q]), q as u32, self.stamp[q])));
                     }
                 }
             }
