@@ -330,9 +330,10 @@ struct Sorter {
     ranges: Vec<f64>,
     dist: Vec<f64>,
     values: Vec<f64>,
+    touched: Vec<u32>,
     alive: Vec<bool>,
     duplicate: Vec<bool>,
-    heap: Vec<u32>,
+    heap: Vec<(f64, u32)>,
     slot: Vec<u32>,
     selected: Vec<u32>,
     selected_crowd: Vec<f64>,
@@ -446,47 +447,39 @@ impl Sorter {
         d
     }
 
-    /// Heap order of positions: smaller crowding distance first, then lower position.
-    #[inline]
-    fn before(&self, a: u32, b: u32) -> bool {
-        match self.dist[a as usize].total_cmp(&self.dist[b as usize]) {
-            Ordering::Less => true,
-            Ordering::Equal => a < b,
-            Ordering::Greater => false,
-        }
-    }
-
-    /// Restores the heap below index `i` (a distance only grows when a neighbour goes, so an
-    /// updated entry only ever moves down).
+    /// Restores the heap of (crowding distance, position) below index `i`, smaller distance
+    /// first, then lower position. A distance only grows when a neighbour goes, so an updated
+    /// entry only ever moves down.
     fn sift_down(&mut self, mut i: usize) {
         let n = self.heap.len();
+        let before = |x: (f64, u32), y: (f64, u32)| x.0 < y.0 || (x.0 == y.0 && x.1 < y.1);
         loop {
             let (l, r) = (2 * i + 1, 2 * i + 2);
             let mut least = i;
-            if l < n && self.before(self.heap[l], self.heap[least]) {
+            if l < n && before(self.heap[l], self.heap[least]) {
                 least = l;
             }
-            if r < n && self.before(self.heap[r], self.heap[least]) {
+            if r < n && before(self.heap[r], self.heap[least]) {
                 least = r;
             }
             if least == i {
                 return;
             }
             self.heap.swap(i, least);
-            self.slot[self.heap[i] as usize] = i as u32;
-            self.slot[self.heap[least] as usize] = least as u32;
+            self.slot[self.heap[i].1 as usize] = i as u32;
+            self.slot[self.heap[least].1 as usize] = least as u32;
             i = least;
         }
     }
 
     /// Removes and returns the position with the least crowding distance.
     fn pop_least(&mut self) -> u32 {
-        let top = self.heap[0];
+        let top = self.heap[0].1;
         let last = self.heap.len() - 1;
         self.heap.swap(0, last);
         self.heap.pop();
         if !self.heap.is_empty() {
-            self.slot[self.heap[0] as usize] = 0;
+            self.slot[self.heap[0].1 as usize] = 0;
             self.sift_down(0);
         }
         top
@@ -560,7 +553,8 @@ impl Sorter {
         self.alive.resize(n, true);
         if remove > 0 {
             self.heap.clear();
-            self.heap.extend(0..n as u32);
+            self.heap
+                .extend(self.dist.iter().enumerate().map(|(p, &d)| (d, p as u32)));
             self.slot.clear();
             self.slot.extend(0..n as u32);
             for i in (0..n / 2).rev() {
@@ -578,11 +572,17 @@ impl Sorter {
                         self.prev[j * n + b as usize] = a;
                     }
                 }
+                // Update each neighbour once (with two objectives both lists hold the same two).
+                self.touched.clear();
                 for j in 0..m {
                     for q in [self.prev[j * n + p], self.next[j * n + p]] {
-                        if q != NONE {
-                            self.dist[q as usize] = self.distance(m, q as usize);
-                            self.sift_down(self.slot[q as usize] as usize);
+                        if q != NONE && !self.touched.contains(&q) {
+                            self.touched.push(q);
+                            let d = self.distance(m, q as usize);
+                            self.dist[q as usize] = d;
+                            let at = self.slot[q as usize] as usize;
+                            self.heap[at].0 = d;
+                            self.sift_down(at);
                         }
                     }
                 }
