@@ -1048,16 +1048,23 @@ mod tests {
         assert_eq!(compare(&pool, 2, 1), Ordering::Greater); // smaller violation wins
         assert_eq!(compare(&pool, 3, 0), Ordering::Greater); // domination beats crowding
         assert_eq!(compare(&pool, 4, 0), Ordering::Less); // non-dominated: crowding decides
+        assert_eq!(compare(&pool, 3, 4), Ordering::Less); // neither dominates: 3 is less crowded
         assert_eq!(compare(&pool, 1, 1), Ordering::Equal);
-        // The tournament never picks the loser of a pair it drew.
+        // The tournament returns the winner of the pair it drew: with 25 equally likely ordered
+        // pairs, i wins with probability (1 + 2·#beaten(i))/25. 0 beats 1, 2, 3; 1 beats 2;
+        // 3 beats 1, 2, 4 (crowding); 4 beats 0, 1, 2.
         let mut rng = Random(ChaCha8Rng::seed_from_u64(7));
         let mut wins = [0usize; 5];
-        for _ in 0..2000 {
+        let draws = 5000;
+        for _ in 0..draws {
             wins[tournament(&pool, &mut rng, 5)] += 1;
         }
-        // 2 loses to everyone, so it wins only when drawn twice (1/25 of the draws).
-        assert!(wins[2] < 2000 / 25 + 40, "{wins:?}");
-        assert!(wins[4] > wins[3], "{wins:?}");
+        for (i, beaten) in [3usize, 1, 0, 3, 3].into_iter().enumerate() {
+            let expected = draws as f64 * (1 + 2 * beaten) as f64 / 25.0;
+            // Four standard deviations.
+            let sd = (expected * (1.0 - expected / draws as f64)).sqrt();
+            assert!((wins[i] as f64 - expected).abs() < 4.0 * sd, "{wins:?}");
+        }
     }
 
     #[test]
