@@ -24,8 +24,9 @@
 //! v ≤ (D_max − c)/s when s > 0. So T_min is set by the faster of the subsidence limit and the
 //! fastest design the space allows, and T_max by the slower of the time limit and the slowest
 //! sinking design. For the paper's mission both ends are set by the limits: the space reaches
-//! 1.48 m/s (subsidence limit 1.38 m/s, T_min = 1.034 h) and floats at its slowest corner (time
-//! limit 0.475 m/s, T_max = 3 h).
+//! 1.48 m/s (subsidence limit 1.38 m/s, T_min = 1.034 h) and slows to 0.016 m/s at its slowest
+//! corner, six spheres and 370 kg leaving 0.07 kg of net weight (time limit 0.475 m/s,
+//! T_max = 3 h).
 
 use crate::mission::Mission;
 
