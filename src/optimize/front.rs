@@ -310,7 +310,7 @@ impl ExactFront {
         }
         let (st, sd) = self.scale();
         // A fine polyline along every segment.
-        let fine = 64 * n.max(16);
+        let fine = (16 * n).max(4096);
         let segs = self.time_segments_h();
         let total_t: f64 = segs.iter().map(|(a, b)| b - a).sum();
         let mut poly: Vec<(f64, f64)> = Vec::with_capacity(fine + 2 * segs.len());
