@@ -71,7 +71,7 @@ pub fn program_version() -> String {
 }
 
 /// A Pareto set: feasible non-dominated designs sorted by descent time, and their provenance.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct ParetoSet {
     /// The designs, ascending descent time.
     pub points: Vec<ParetoPoint>,

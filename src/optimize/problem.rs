@@ -7,12 +7,14 @@
 //!
 //! Constraints, written as violations ≥ 0 that are 0 exactly when the paper's constraint holds:
 //!
-//! - g1, sinks (Eq. 14, F_net > 0): `max(0, −F_net) / (D_q·v_T²)`, the upward net force as a
-//!   fraction of the force needed to descend at the slowest allowed speed v_T = L/(3600·T_max).
-//! - g2, time (Eq. 15, T ≤ T_max): `max(0, 1 − F_net / (D_q·v_T²))`. Since v² = F_net/D_q and
-//!   T = L/(3600·v), T ≤ T_max exactly when F_net ≥ D_q·v_T²; this force form is defined and
-//!   continuous for landers that do not sink too (they get g2 ≥ 1), so the search is led out of
-//!   the floating region instead of meeting an undefined time.
+//! - g1, sinks (Eq. 14, F_net > 0): the missing net weight in water, `max(0, −F_net)/g`, in kg
+//!   (plus the smallest positive number when F_net is exactly 0, which does not sink either).
+//! - g2, time (Eq. 15, T ≤ T_max): `max(0, 1 − F_net / (D_q·v_T²))` for a lander that sinks, with
+//!   v_T = L/(3600·T_max) the slowest allowed speed. Since v² = F_net/D_q and T = L/(3600·v),
+//!   T ≤ T_max exactly when F_net ≥ D_q·v_T²; the violation is the fraction of that force that
+//!   is missing. It tends to 1 as the lander slows to a stop, and is 1 for a lander that does not
+//!   sink, so the total violation is continuous across the sinks boundary and, among floating
+//!   designs, orders them by missing weight alone (not by their drag).
 //! - g3, subsidence (Eq. 16, D ≤ D_max): `max(0, D/D_max − 1)`; 0 for a lander that does not
 //!   sink (it never lands).
 //!
@@ -73,14 +75,16 @@ impl<'a> LanderProblem<'a> {
             // No positive quadratic drag: no terminal velocity exists.
             return ([f64::INFINITY; 2], [f64::INFINITY, 0.0, 0.0]);
         }
-        let g1 = (-s.net_force_n).max(0.0) / needed_n;
-        let g2 = (1.0 - s.net_force_n / needed_n).max(0.0);
         match (s.descent_time_h, s.subsidence_mm) {
             (Some(t_h), Some(d_mm)) => {
+                let g2 = (1.0 - s.net_force_n / needed_n).max(0.0);
                 let g3 = (d_mm / m.limits.max_subsidence_mm - 1.0).max(0.0);
-                ([t_h, d_mm], [g1, g2, g3])
+                ([t_h, d_mm], [0.0, g2, g3])
             }
-            _ => ([f64::INFINITY; 2], [g1.max(f64::MIN_POSITIVE), g2, 0.0]),
+            _ => {
+                let missing_kg = (-s.net_weight_kg).max(f64::MIN_POSITIVE);
+                ([f64::INFINITY; 2], [missing_kg, 1.0, 0.0])
+            }
         }
     }
 }
@@ -142,7 +146,8 @@ mod tests {
             let (f, g) = p.assess(&d);
             if a.steady.terminal_velocity_m_s.is_none() {
                 // Floats: the sinks and time constraints are violated, subsidence never arises.
-                assert!(g[0] > 0.0 && g[1] >= 1.0 && g[2] == 0.0);
+                assert!(g[0] > 0.0 && g[1] == 1.0 && g[2] == 0.0);
+                assert!((g[0] + a.steady.net_weight_kg).abs() < 1e-12);
                 continue;
             }
             for (check, violation) in a.checks.iter().zip(g) {
