@@ -517,6 +517,25 @@ mod tests {
     }
 
     #[test]
+    fn hypervolume_survives_rounding_at_the_subsidence_limit() {
+        // At these depths T_min sits exactly where D(T) reaches the reference, up to rounding.
+        for depth_m in [3000.0, 5133.0, 6000.0, 7777.0, 10_900.0] {
+            let mut m = crate::mission::embedded();
+            m.site.depth_m = depth_m;
+            let f = ExactFront::of(&m).unwrap();
+            let (a, b) = (f.t_min_h(), f.t_max_h());
+            let k = 30.7 * depth_m / 3600.0;
+            let expect = (45.0 - 2.65) * (b - a) - k * (b / a).ln()
+                + (3.0 - b) * (45.0 - f.subsidence_at_time_mm(b));
+            let hv = f.hypervolume((3.0, 45.0));
+            assert!(
+                hv > 0.0 && (hv - expect).abs() < 1e-9 * expect,
+                "{depth_m} m: {hv} vs {expect}"
+            );
+        }
+    }
+
+    #[test]
     fn samples_lie_on_the_curve_evenly() {
         let m = crate::mission::embedded();
         let f = ExactFront::of(&m).unwrap();
