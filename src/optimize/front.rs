@@ -310,7 +310,7 @@ impl ExactFront {
         }
         let (st, sd) = self.scale();
         // A fine polyline along every segment.
-        let fine = (16 * n).max(4096);
+        let fine = (4 * n).max(4096);
         let segs = self.time_segments_h();
         let total_t: f64 = segs.iter().map(|(a, b)| b - a).sum();
         let mut poly: Vec<(f64, f64)> = Vec::with_capacity(fine + 2 * segs.len());
@@ -327,7 +327,8 @@ impl ExactFront {
                 let p = (t, self.subsidence_at_time_mm(t));
                 // Jumps across a gap add no length: only the curve is sampled.
                 if let (Some(&q), true) = (poly.last(), i > 0) {
-                    length += ((p.0 - q.0) / st).hypot((p.1 - q.1) / sd);
+                    let (dt, dd) = ((p.0 - q.0) / st, (p.1 - q.1) / sd);
+                    length += (dt * dt + dd * dd).sqrt();
                 }
                 poly.push(p);
                 lengths.push(length);

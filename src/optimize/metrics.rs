@@ -32,9 +32,12 @@ pub fn hypervolume_2d(points: &[(f64, f64)], reference: (f64, f64)) -> f64 {
     area
 }
 
-/// Normalised Euclidean distance between two points.
+/// Normalised Euclidean distance between two points (plain square root: the normalised
+/// differences are far from overflow, and `hypot` costs several times more).
+#[inline]
 fn distance(a: (f64, f64), b: (f64, f64), scale: (f64, f64)) -> f64 {
-    ((a.0 - b.0) / scale.0).hypot((a.1 - b.1) / scale.1)
+    let (x, y) = ((a.0 - b.0) / scale.0, (a.1 - b.1) / scale.1);
+    (x * x + y * y).sqrt()
 }
 
 /// IGD: the mean, over `reference_set`, of the distance to the nearest point of `points`, in
