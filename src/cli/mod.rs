@@ -5,6 +5,7 @@ pub mod calibrate;
 pub mod check;
 pub mod compare;
 pub mod fit;
+pub mod optimize;
 pub mod output;
 pub mod simulate;
 pub mod sweep;
@@ -71,6 +72,9 @@ pub enum Command {
     FitPlate(fit::FitArgs),
     /// Fit the added mass F_diff = M_A·a to an acceleration_m_s2,force_difference_n table (Table 3).
     FitAddedMass(fit::FitArgs),
+    /// Compute the Pareto set of descent time against subsidence (NSGA-II) and measure it
+    /// against the exact front; exit 1 if no design is feasible, 2 on bad input.
+    Optimize(optimize::OptimizeArgs),
 }
 
 /// Runs the parsed command line and returns the process exit code.
@@ -85,6 +89,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
         Some(Command::FitDrag(a)) => fit::run_drag(&a),
         Some(Command::FitPlate(a)) => fit::run_plate(&a),
         Some(Command::FitAddedMass(a)) => fit::run_added_mass(&a),
+        Some(Command::Optimize(a)) => optimize::run(&a),
         None => tui::run_default(),
     }
 }
