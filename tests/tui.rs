@@ -15,7 +15,8 @@ use ratatui::backend::TestBackend;
 use ratatui::buffer::Buffer;
 use ratatui::style::Color;
 
-/// The planner on the embedded default, without colour and without a Pareto set.
+/// The planner on the embedded default as `lander` opens it (with the shipped Pareto set),
+/// without colour.
 fn app() -> App {
     let args = TuiArgs {
         no_color: true,
@@ -60,6 +61,15 @@ fn fixture_set(depth_m: f64) -> Vec<ParetoPoint> {
     out
 }
 
+/// The planner with no Pareto set (as when none can be made for a mission).
+fn app_without_set() -> App {
+    let mut a = app();
+    a.pareto = None;
+    a.recompute();
+    a
+}
+
+/// The planner with a small fixture set instead of the shipped one.
 fn app_with_set() -> App {
     let mut a = app();
     a.set_pareto(fixture_set(5133.0), 5133.0);
@@ -114,7 +124,7 @@ fn snapshot_main_80x24() {
 
 #[test]
 fn snapshot_main_80x24_without_pareto_set() {
-    let mut a = app();
+    let mut a = app_without_set();
     let screen = text(&drive(&mut a, 80, 24, vec![]));
     assert!(screen.contains("no Pareto set yet"), "{screen}");
     insta::assert_snapshot!("main_80x24_no_pareto", screen);
@@ -252,7 +262,7 @@ fn enter_on_a_pareto_point_loads_it() {
 
 #[test]
 fn no_pareto_set_is_said_plainly_and_enter_loads_nothing() {
-    let mut a = app();
+    let mut a = app_without_set();
     let design = a.mission.design;
     let screen = text(&drive(
         &mut a,
@@ -263,6 +273,40 @@ fn no_pareto_set_is_said_plainly_and_enter_loads_nothing() {
     assert_eq!(a.mission.design, design);
     assert!(screen.contains("no Pareto set yet"), "{screen}");
     assert!(!screen.contains("◆"), "no made-up points:\n{screen}");
+}
+
+#[test]
+fn the_shipped_set_is_loaded_and_r_recomputes_it_for_a_new_depth() {
+    let mut a = app();
+    let shipped = a
+        .pareto
+        .clone()
+        .expect("the embedded default has a shipped set");
+    assert_eq!(shipped.points.len(), 100);
+    assert_eq!(shipped.depth_m, 5133.0);
+    let screen = text(&drive(&mut a, 80, 24, vec![]));
+    assert!(screen.contains("◆"), "cursor on the shipped set:\n{screen}");
+    // Depth 5133 → 4133 m (coarse step down ten times): the set is stale until `r`.
+    let keys = (0..10).map(|_| key(KeyCode::Char('H'))).collect();
+    let screen = text(&drive(&mut a, 80, 24, keys));
+    assert_eq!(a.mission.site.depth_m, 4133.0);
+    assert!(a.derived.pareto_stale);
+    assert!(screen.contains("STALE"), "{screen}");
+    let screen = text(&drive(&mut a, 80, 24, chars("r")));
+    assert!(!a.derived.pareto_stale);
+    assert!(!screen.contains("STALE"), "{screen}");
+    let set = a.pareto.clone().expect("recomputed");
+    assert_eq!(set.depth_m, 4133.0);
+    // Every point is feasible at the new depth and its time follows Eq. 11 there.
+    for p in &set.points {
+        let s = physics::steady(&a.mission, &p.design, 4133.0);
+        assert!((s.descent_time_h.expect("sinks") - p.descent_time_h).abs() < 1e-12);
+        assert!(p.descent_time_h <= 3.0 && p.subsidence_mm <= 45.0);
+    }
+    assert!(
+        screen.contains("Pareto set for 4133 m: 100 designs"),
+        "{screen}"
+    );
 }
 
 #[test]

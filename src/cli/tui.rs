@@ -65,9 +65,13 @@ pub fn build_app(args: &TuiArgs) -> Result<App, CliError> {
         marker: args.marker.into(),
         color: colors_allowed(args.no_color, std::env::var_os("NO_COLOR").as_deref()),
     };
-    // The shipped Pareto set is plugged in here, once the optimiser provides it, with
-    // `app.set_pareto(points, depth_m)`. Until then the panel says there is none.
-    Ok(App::new(mission, source, logs, options))
+    let mut app = App::new(mission, source, logs, options);
+    // The shipped set when it belongs to this mission, otherwise computed now (about 5 ms).
+    app.recompute_pareto();
+    if app.pareto.is_some() {
+        app.message = None;
+    }
+    Ok(app)
 }
 
 /// Runs `tui`: loads the mission (bad input is reported first), then needs a terminal on

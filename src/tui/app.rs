@@ -190,6 +190,8 @@ pub enum Action {
     Pick,
     /// Cycle the chart mode.
     CycleChart,
+    /// Recompute the Pareto set for the current depth (NSGA-II with the mission's settings).
+    RecomputePareto,
     /// Save into the mission file (asks a path for the embedded default).
     Save,
     /// Save to a new file.
@@ -379,6 +381,32 @@ impl App {
         self.pareto = Some(ParetoSet { points, depth_m });
         self.recompute();
         self.pareto_cursor = self.nearest_pareto_point().unwrap_or(0);
+    }
+
+    /// Provides the Pareto set for the mission as it stands (its current depth): the shipped set
+    /// when it belongs to this mission, otherwise a fresh NSGA-II run with the mission's
+    /// settings (about 5 ms). Says on the message line what happened.
+    pub fn recompute_pareto(&mut self) {
+        let depth_m = self.mission.site.depth_m;
+        match crate::optimize::set_for(&self.mission) {
+            Ok(set) => {
+                let n = set.points.len();
+                self.set_pareto(set.points, depth_m);
+                self.message = Some(Message {
+                    text: format!(
+                        "Pareto set for {} m: {n} designs",
+                        trim_number(depth_m, 0, 2)
+                    ),
+                    error: false,
+                });
+            }
+            Err(e) => {
+                self.message = Some(Message {
+                    text: format!("no Pareto set: {e}"),
+                    error: true,
+                });
+            }
+        }
     }
 
     fn nearest_pareto_point(&self) -> Option<usize> {
@@ -751,6 +779,7 @@ impl App {
                     ChartMode::Both => ChartMode::Depth,
                 };
             }
+            Action::RecomputePareto => self.recompute_pareto(),
             Action::Save => self.save(false),
             Action::SaveAs => self.ask_path(false),
             Action::Input(c) => match &mut self.mode {

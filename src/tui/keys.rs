@@ -250,6 +250,14 @@ pub const BINDINGS: &[Binding] = &[
         hint: None,
     },
     Binding {
+        keys: &[(ch('r'), A::RecomputePareto)],
+        label: "r",
+        hint_keys: "",
+        scope: Scope::Main,
+        help: "recompute Pareto set",
+        hint: None,
+    },
+    Binding {
         keys: &[(ch('c'), A::CycleChart)],
         label: "c",
         hint_keys: "c",

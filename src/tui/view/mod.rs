@@ -73,7 +73,8 @@ pub fn render(frame: &mut Frame, app: &App) {
     render_status(frame, status, app, theme);
     render_hints(frame, hints, app, theme);
     match &app.mode {
-        Mode::Help => help::render(frame, body, theme),
+        // The overlay may cover the status line too: at 80×24 it needs every row.
+        Mode::Help => help::render(frame, body.union(status), theme),
         Mode::EditValue { .. } | Mode::SavePath { .. } | Mode::ConfirmQuit => {
             render_prompt(frame, body, app, theme);
         }

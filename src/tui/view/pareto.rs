@@ -25,7 +25,10 @@ pub fn render(frame: &mut Frame, area: Rect, app: &App, theme: Theme) {
         let block = super::pane(" Pareto set ", focused, theme);
         let text = vec![
             Line::from("no Pareto set yet"),
-            Line::from(Span::styled("none is loaded for this mission", theme.dim())),
+            Line::from(Span::styled(
+                "none could be made; r tries again",
+                theme.dim(),
+            )),
         ];
         frame.render_widget(
             Paragraph::new(text).wrap(Wrap { trim: true }).block(block),
@@ -44,7 +47,7 @@ pub fn render(frame: &mut Frame, area: Rect, app: &App, theme: Theme) {
     if app.derived.pareto_stale {
         title.push(Span::styled(
             format!(
-                "{} STALE: set is for {} m ",
+                "{} STALE: set is for {} m · r recomputes ",
                 theme::FLAG_SYMBOL,
                 trim_number(set.depth_m, 0, 2)
             ),
