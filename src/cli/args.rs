@@ -62,6 +62,7 @@ impl DesignArgs {
         let bad = |e: mission::FieldError| CliError::Usage(e.to_string());
         if let Some(d) = self.depth {
             validate::depth("--depth", d).map_err(bad)?;
+            mission::dive::covers_depth("--depth", &mission, d).map_err(bad)?;
             depth_m = d;
         }
         if let Some(n) = self.spheres {

@@ -79,6 +79,16 @@ pub struct Report {
     pub warnings: Vec<String>,
     /// Integrator used for the simulated figures.
     pub integrator: &'static str,
+    /// The water model: `constant 1000 kg/m³` or `TEOS-10 profile`.
+    pub water_model: String,
+    /// Water density at the surface, kg/m³.
+    pub surface_density_kg_m3: f64,
+    /// Water density at the seabed, kg/m³.
+    pub seabed_density_kg_m3: f64,
+    /// Net weight in water at the surface, kg (`net_weight_kg` is the least on the way down).
+    pub surface_net_weight_kg: f64,
+    /// Depth of the least net weight, m (the sinks check is taken there).
+    pub min_net_weight_depth_m: f64,
 }
 
 /// Assesses and simulates the resolved design.
@@ -93,6 +103,7 @@ pub fn build(r: &Resolved, reference: bool, sample_interval_s: f64) -> (Report, 
 }
 
 fn report(r: &Resolved, a: &Assessment, d: &Descent, reference: bool) -> Report {
+    let water = physics::dive::dive_steady(&r.mission, &r.design, r.depth_m);
     let mut warnings: Vec<String> = a.warnings.iter().map(ToString::to_string).collect();
     if !matches!(d.outcome, Outcome::Landed { .. }) {
         warnings.push(format!("simulated descent: {}", d.outcome.describe()));
@@ -122,6 +133,11 @@ fn report(r: &Resolved, a: &Assessment, d: &Descent, reference: bool) -> Report 
         } else {
             "dormand-prince-5(4)"
         },
+        water_model: physics::water::column(&r.mission).describe(),
+        surface_density_kg_m3: water.surface_density_kg_m3,
+        seabed_density_kg_m3: water.seabed_density_kg_m3,
+        surface_net_weight_kg: water.surface_net_weight_kg,
+        min_net_weight_depth_m: water.min_net_weight_depth_m,
     }
 }
 
@@ -191,11 +207,35 @@ pub fn text(r: &Report) -> String {
         r.spheres, r.ballast_kg, r.plate_area_m2
     ));
     line(String::new());
-    let rows = [
-        (
+    let varying = r.surface_density_kg_m3 != r.seabed_density_kg_m3
+        || r.surface_net_weight_kg != r.net_weight_kg;
+    let mut rows = Vec::new();
+    if varying {
+        rows.push((
+            "Water",
+            format!(
+                "{}, {:.2} kg/m³ at the surface, {:.2} at the seabed",
+                r.water_model, r.surface_density_kg_m3, r.seabed_density_kg_m3
+            ),
+        ));
+        rows.push((
+            "Net weight at the surface",
+            format!("{:.2} kg", r.surface_net_weight_kg),
+        ));
+        rows.push((
+            "Least net weight",
+            format!(
+                "{:.2} kg ({:.1} N down) at {:.0} m",
+                r.net_weight_kg, r.net_force_n, r.min_net_weight_depth_m
+            ),
+        ));
+    } else {
+        rows.push((
             "Net weight in water",
             format!("{:.2} kg ({:.1} N down)", r.net_weight_kg, r.net_force_n),
-        ),
+        ));
+    }
+    rows.extend([
         (
             "Drag",
             format!(
@@ -221,7 +261,7 @@ pub fn text(r: &Report) -> String {
             "Subsidence",
             format!("{}  (Eq. 12)", opt(r.subsidence_mm, 1, "mm")),
         ),
-    ];
+    ]);
     for (label, value) in rows {
         line(format!("{label:<26}{value}"));
     }

@@ -2,6 +2,7 @@
 //!
 //! Pure apart from [`load::read`]/[`load::load`], which read a file's text.
 
+pub mod dive;
 pub mod error;
 pub mod load;
 pub mod save;
@@ -17,7 +18,7 @@ impl Mission {
     /// optimisation (everything but the name, the site's name, the design and the optimiser's
     /// settings), as 16 hex digits. Files derived from a mission carry it as provenance.
     pub fn model_fingerprint(&self) -> String {
-        let model = serde_json::json!({
+        let mut model = serde_json::json!({
             "lander": self.lander,
             "drag": self.drag,
             "subsidence": self.subsidence,
@@ -30,6 +31,16 @@ impl Mission {
                 "plate_area_m2": [self.search.plate_area_min_m2, self.search.plate_area_max_m2],
             },
         });
+        // The dive tables join the fingerprint only when present, so a paper mission's
+        // fingerprint (and every file derived from it) stays what it was.
+        if let Some(map) = model.as_object_mut() {
+            if !schema::is_default(&self.water) {
+                map.insert("water".into(), serde_json::json!(self.water));
+            }
+            if !schema::is_default(&self.buoyancy) {
+                map.insert("buoyancy".into(), serde_json::json!(self.buoyancy));
+            }
+        }
         let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
         for byte in model.to_string().bytes() {
             hash ^= u64::from(byte);

@@ -32,6 +32,20 @@ pub struct Mission {
     pub search: SearchSpace,
     /// Integrator settings.
     pub simulation: SimulationSpec,
+    /// The water column (optional; default the constant `environment.water_density_kg_m3`).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub water: super::dive::WaterSpec,
+    /// How buoyancy changes with density and depth (optional; default constant, the paper).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub buoyancy: super::dive::BuoyancySpec,
+    /// Cache of the TEOS-10 density table built from `water` (never serialised; compares equal).
+    #[serde(skip)]
+    pub water_cache: crate::physics::water::ColumnCache,
+}
+
+/// Whether a value equals its type's default (an optional table left out).
+pub(crate) fn is_default<T: Default + PartialEq>(value: &T) -> bool {
+    *value == T::default()
 }
 
 /// Masses and buoyancies of the lander (paper Sec. 2.1, Table 3, Appendix B).

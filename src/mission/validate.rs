@@ -9,7 +9,7 @@ pub const MAX_DEPTH_M: f64 = 11_000.0;
 /// Most flotation spheres accepted in a design.
 pub const MAX_SPHERES: u32 = 1000;
 
-fn fmt_value(value: f64) -> String {
+pub(crate) fn fmt_value(value: f64) -> String {
     if value.is_nan() {
         "nan".to_string()
     } else if value.is_infinite() {
@@ -19,7 +19,7 @@ fn fmt_value(value: f64) -> String {
     }
 }
 
-fn err(key: &str, value: impl ToString, allowed: impl Into<String>) -> FieldError {
+pub(crate) fn err(key: &str, value: impl ToString, allowed: impl Into<String>) -> FieldError {
     FieldError {
         key: key.to_string(),
         value: value.to_string(),
@@ -29,7 +29,7 @@ fn err(key: &str, value: impl ToString, allowed: impl Into<String>) -> FieldErro
 
 /// Checks that `value` is finite and lies in the interval described by `lo`/`hi`.
 /// `lo_open`/`hi_open` make that end exclusive; `None` leaves it unbounded.
-fn range(
+pub(crate) fn range(
     key: &str,
     value: f64,
     lo: Option<(f64, bool)>,
@@ -63,15 +63,15 @@ fn range(
     ))
 }
 
-fn positive(key: &str, value: f64, unit: &str) -> Result<(), FieldError> {
+pub(crate) fn positive(key: &str, value: f64, unit: &str) -> Result<(), FieldError> {
     range(key, value, Some((0.0, true)), None, unit)
 }
 
-fn non_negative(key: &str, value: f64, unit: &str) -> Result<(), FieldError> {
+pub(crate) fn non_negative(key: &str, value: f64, unit: &str) -> Result<(), FieldError> {
     range(key, value, Some((0.0, false)), None, unit)
 }
 
-fn finite(key: &str, value: f64, unit: &str) -> Result<(), FieldError> {
+pub(crate) fn finite(key: &str, value: f64, unit: &str) -> Result<(), FieldError> {
     range(key, value, None, None, unit)
 }
 
@@ -292,7 +292,7 @@ pub fn mission(m: &Mission) -> Result<(), FieldError> {
         Some((1000.0, false)),
         "h",
     )?;
-    Ok(())
+    super::dive::validate(m)
 }
 
 /// Checks a design against a mission: its own ranges, and that the drag model gives the design

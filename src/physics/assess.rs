@@ -110,8 +110,22 @@ pub fn subsidence_mm(mission: &Mission, velocity_m_s: f64) -> f64 {
     mission.subsidence.slope_mm_per_m_s * velocity_m_s + mission.subsidence.intercept_mm
 }
 
-/// Steady figures of `design` at water depth `depth_m`.
+/// Steady figures of `design` at water depth `depth_m` in the mission's water. For the paper's
+/// model (constant density and buoyancy) this is the closed form of [`paper_steady`] and does
+/// not allocate; with a water profile or depth-dependent buoyancy it is the column integral of
+/// [`super::dive`] (`net_weight_kg` the minimum over the descent, time `∫dz/v_t(z)`, velocity
+/// and subsidence at the seabed), using the table cached in the mission.
 pub fn steady(mission: &Mission, design: &Design, depth_m: f64) -> Steady {
+    if super::dive::is_paper_model(mission) {
+        paper_steady(mission, design, depth_m)
+    } else {
+        super::dive::dive_steady(mission, design, depth_m).steady
+    }
+}
+
+/// The paper's closed-form steady figures at constant water density (Appendix B, Eq. 11, 12,
+/// 14), ignoring `[water]` and `[buoyancy]`.
+pub fn paper_steady(mission: &Mission, design: &Design, depth_m: f64) -> Steady {
     let net_weight_kg = lander::net_weight_kg(mission, design);
     let net_force_n = net_weight_kg * mission.environment.gravity_m_s2;
     let drag = lander::drag_coefficients(mission, design);

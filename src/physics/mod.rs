@@ -3,7 +3,9 @@
 
 pub mod assess;
 pub mod descent;
+pub mod dive;
 pub mod lander;
+pub mod water;
 
 pub use assess::{Assessment, Check, CheckKind, Steady, Warning, assess, steady};
 pub use descent::{Descent, Outcome, Sample, SimOptions};
@@ -20,19 +22,22 @@ fn options(mission: &Mission, depth_m: f64, sample_interval_s: f64) -> SimOption
 }
 
 /// Simulates the descent of `design` to `depth_m` with the adaptive integrator (the interactive
-/// path), keeping a sample every `sample_interval_s` seconds.
+/// path), keeping a sample every `sample_interval_s` seconds. The net force follows the
+/// mission's water column ([`dive`]); for the paper's constant water it is the closed form.
 pub fn simulate(
     mission: &Mission,
     design: &Design,
     depth_m: f64,
     sample_interval_s: f64,
 ) -> Descent {
-    let heave = lander::Heave::new(mission, design);
-    descent::simulate(
-        &heave,
-        mission.simulation.tolerance,
-        &options(mission, depth_m, sample_interval_s),
-    )
+    let opts = options(mission, depth_m, sample_interval_s);
+    if dive::is_paper_model(mission) {
+        let heave = lander::Heave::new(mission, design);
+        descent::simulate(&heave, mission.simulation.tolerance, &opts)
+    } else {
+        let heave = dive::DiveHeave::new(mission, design, water::column(mission));
+        descent::simulate(&heave, mission.simulation.tolerance, &opts)
+    }
 }
 
 /// Simulates the descent with the fixed-step RK4 reference at the mission's step (0.02 s,
@@ -43,10 +48,13 @@ pub fn simulate_reference(
     depth_m: f64,
     sample_interval_s: f64,
 ) -> Descent {
-    let heave = lander::Heave::new(mission, design);
-    descent::simulate_reference(
-        &heave,
-        mission.simulation.reference_step_s,
-        &options(mission, depth_m, sample_interval_s),
-    )
+    let opts = options(mission, depth_m, sample_interval_s);
+    let step = mission.simulation.reference_step_s;
+    if dive::is_paper_model(mission) {
+        let heave = lander::Heave::new(mission, design);
+        descent::simulate_reference(&heave, step, &opts)
+    } else {
+        let heave = dive::DiveHeave::new(mission, design, water::column(mission));
+        descent::simulate_reference(&heave, step, &opts)
+    }
 }

@@ -1,0 +1,262 @@
+//! The optional mission tables for the whole dive (issue 6): the water column, how buoyancy
+//! changes with it, the ascent after release, the current and the declared uncertainties.
+//!
+//! Every table and every key is optional (`#[serde(default)]`): a mission without them is the
+//! paper's model (fresh water of `environment.water_density_kg_m3`, buoyancies constant).
+
+use serde::{Deserialize, Serialize};
+
+/// Which water model the descent uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum WaterModel {
+    /// One density everywhere: `environment.water_density_kg_m3` (the paper's 1000 kg/m³).
+    #[default]
+    Constant,
+    /// In-situ density from a temperature and salinity profile by TEOS-10 (`gsw`, 75-term
+    /// polynomial, Roquet et al. 2015), pressure from depth and latitude by `gsw::p_from_z`.
+    Teos10,
+}
+
+/// How the profile's salinity is given.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SalinityScale {
+    /// TEOS-10 Absolute Salinity S_A, g/kg (used as given).
+    #[default]
+    Absolute,
+    /// Practical Salinity S_P (PSS-78), converted to Reference Salinity S_R = `gsw::sr_from_sp`
+    /// and used as S_A (the Absolute Salinity Anomaly, ≤ 0.03 g/kg in the open Pacific, is
+    /// neglected: `gsw` 0.2.3 has no S_A look-up table).
+    Practical,
+}
+
+/// How the profile's temperature is given.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TemperatureScale {
+    /// TEOS-10 Conservative Temperature Θ, °C (used as given).
+    #[default]
+    Conservative,
+    /// Potential temperature θ referenced to the surface, °C (ITS-90), converted with
+    /// `gsw::ct_from_pt`. In-situ temperature is not accepted (`gsw` 0.2.3 cannot convert it).
+    Potential,
+}
+
+/// The water column (`[water]`). With `model = "teos10"` the three profile arrays give depth,
+/// salinity and temperature at the same points, from the surface (0 m) to at least the seabed.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct WaterSpec {
+    /// `constant` or `teos10`.
+    pub model: WaterModel,
+    /// Latitude of the site, degrees north (−90 to 90); TEOS-10 pressure from depth needs it.
+    pub latitude_deg: f64,
+    /// Scale of `salinity`.
+    pub salinity_scale: SalinityScale,
+    /// Scale of `temperature_c`.
+    pub temperature_scale: TemperatureScale,
+    /// Profile depths, m, strictly increasing from 0 to at least the seabed.
+    pub depth_m: Vec<f64>,
+    /// Salinity at each depth: g/kg (absolute) or PSS-78 (practical).
+    pub salinity: Vec<f64>,
+    /// Temperature at each depth, °C: conservative or potential.
+    pub temperature_c: Vec<f64>,
+}
+
+/// How the net buoyancies of `[lander]` change with water density and depth (`[buoyancy]`).
+///
+/// The paper's buoyancies are net values (lift minus weight) measured in water of one density.
+/// In water of density ρ a part of displaced volume V has net buoyancy `B + V·(ρ − ρ_ref)`;
+/// the weight stack's weight in water `m_b·(1 − ρ/ρ_b)` changes by itself. Volumes default to 0
+/// (buoyancy constant, as in the paper).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct BuoyancySpec {
+    /// Density at which the net buoyancies in `[lander]` hold, kg/m³. Default:
+    /// `environment.water_density_kg_m3`.
+    pub reference_density_kg_m3: Option<f64>,
+    /// Volume of water one flotation sphere displaces, m³.
+    pub sphere_volume_m3: f64,
+    /// Volume of water the frame (without the weight stack) displaces, m³.
+    pub frame_volume_m3: f64,
+    /// Gain of one sphere's net buoyancy with depth, kg per 1000 m (negative: it loses lift).
+    pub sphere_gain_kg_per_km: f64,
+}
+
+use super::error::FieldError;
+use super::schema::Mission;
+use super::validate::{err, fmt_value, range};
+
+/// TEOS-10's range for Absolute (or Practical) Salinity, g/kg: the 75-term density polynomial's
+/// published check range.
+pub const SALINITY_RANGE: (f64, f64) = (0.0, 42.0);
+/// TEOS-10's range for Conservative (or potential) Temperature, °C, as for salinity.
+pub const TEMPERATURE_RANGE_C: (f64, f64) = (-2.0, 40.0);
+
+/// Checks a depth profile's depths under `key`: at least two points, the first 0, strictly
+/// increasing, the last reaching `seabed_m` and no deeper than the deepest ocean.
+pub fn profile_depths(key: &str, depths: &[f64], seabed_m: f64) -> Result<(), FieldError> {
+    if depths.len() < 2 {
+        return Err(err(
+            key,
+            format!("{depths:?}"),
+            "must list at least two depths, m, from 0 (the surface) to the seabed",
+        ));
+    }
+    for (i, &z) in depths.iter().enumerate() {
+        let k = format!("{key}[{i}]");
+        range(
+            &k,
+            z,
+            Some((0.0, false)),
+            Some((super::validate::MAX_DEPTH_M, false)),
+            "m",
+        )?;
+        if i == 0 && z != 0.0 {
+            return Err(err(
+                &k,
+                fmt_value(z),
+                "must be 0: the profile starts at the surface",
+            ));
+        }
+        if i > 0 && z <= depths[i - 1] {
+            return Err(err(
+                &k,
+                fmt_value(z),
+                format!(
+                    "must be greater than {key}[{}] = {}: depths in increasing order",
+                    i - 1,
+                    fmt_value(depths[i - 1])
+                ),
+            ));
+        }
+    }
+    reaches(key, depths, seabed_m)
+}
+
+/// Checks that the profile under `key` reaches `seabed_m`.
+fn reaches(key: &str, depths: &[f64], seabed_m: f64) -> Result<(), FieldError> {
+    let last = depths.len().saturating_sub(1);
+    match depths.last() {
+        Some(&z) if z >= seabed_m => Ok(()),
+        Some(&z) => Err(err(
+            &format!("{key}[{last}]"),
+            fmt_value(z),
+            format!(
+                "must reach the seabed: the deepest point must be at least {} m",
+                fmt_value(seabed_m)
+            ),
+        )),
+        None => Err(err(key, "[]", "must list depths from 0 to the seabed")),
+    }
+}
+
+fn same_length(key: &str, values: &[f64], depth_key: &str, n: usize) -> Result<(), FieldError> {
+    if values.len() == n {
+        Ok(())
+    } else {
+        Err(err(
+            key,
+            format!("{} values", values.len()),
+            format!("must have one value per depth in {depth_key} ({n})"),
+        ))
+    }
+}
+
+/// Checks that every profile in `m` covers a descent to `depth_m`; `key` names the depth (e.g.
+/// `--depth`) in the message.
+pub fn covers_depth(key: &str, m: &Mission, depth_m: f64) -> Result<(), FieldError> {
+    if m.water.model == WaterModel::Teos10 {
+        let deepest = m.water.depth_m.last().copied().unwrap_or(0.0);
+        if depth_m > deepest {
+            return Err(err(
+                key,
+                fmt_value(depth_m),
+                format!(
+                    "is deeper than the water profile (water.depth_m reaches {} m): extend it",
+                    fmt_value(deepest)
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Checks the `[water]` and `[buoyancy]` tables.
+pub fn validate(m: &Mission) -> Result<(), FieldError> {
+    let w = &m.water;
+    if w.model == WaterModel::Teos10 {
+        range(
+            "water.latitude_deg",
+            w.latitude_deg,
+            Some((-90.0, false)),
+            Some((90.0, false)),
+            "degrees north",
+        )?;
+        profile_depths("water.depth_m", &w.depth_m, m.site.depth_m)?;
+        let n = w.depth_m.len();
+        same_length("water.salinity", &w.salinity, "water.depth_m", n)?;
+        same_length("water.temperature_c", &w.temperature_c, "water.depth_m", n)?;
+        let (s_lo, s_hi) = SALINITY_RANGE;
+        let (t_lo, t_hi) = TEMPERATURE_RANGE_C;
+        let s_unit = match w.salinity_scale {
+            SalinityScale::Absolute => "g/kg (TEOS-10 range)",
+            SalinityScale::Practical => "(practical salinity, TEOS-10 range)",
+        };
+        for (i, &s) in w.salinity.iter().enumerate() {
+            range(
+                &format!("water.salinity[{i}]"),
+                s,
+                Some((s_lo, false)),
+                Some((s_hi, false)),
+                s_unit,
+            )?;
+        }
+        for (i, &t) in w.temperature_c.iter().enumerate() {
+            range(
+                &format!("water.temperature_c[{i}]"),
+                t,
+                Some((t_lo, false)),
+                Some((t_hi, false)),
+                "°C (TEOS-10 range)",
+            )?;
+        }
+        let table = crate::physics::water::build_table(w).map_err(|e| {
+            err(
+                "water.model",
+                "\"teos10\"",
+                format!(
+                    "TEOS-10 density fails at {} m: {}",
+                    fmt_value(e.depth_m),
+                    e.reason
+                ),
+            )
+        })?;
+        crate::physics::water::prime(m, table);
+    }
+    let b = &m.buoyancy;
+    if let Some(rho) = b.reference_density_kg_m3 {
+        range(
+            "buoyancy.reference_density_kg_m3",
+            rho,
+            Some((0.0, true)),
+            Some((2000.0, false)),
+            "kg/m³",
+        )?;
+    }
+    for (key, v) in [
+        ("buoyancy.sphere_volume_m3", b.sphere_volume_m3),
+        ("buoyancy.frame_volume_m3", b.frame_volume_m3),
+    ] {
+        range(key, v, Some((0.0, false)), Some((100.0, false)), "m³")?;
+    }
+    range(
+        "buoyancy.sphere_gain_kg_per_km",
+        b.sphere_gain_kg_per_km,
+        Some((-100.0, false)),
+        Some((100.0, false)),
+        "kg per 1000 m",
+    )?;
+    Ok(())
+}

@@ -1,0 +1,369 @@
+//! The descent through a real water column: a net weight that changes with density and depth,
+//! the heave dynamics that integrate it, and the steady figures generalised to a varying force.
+//!
+//! **Net weight.** In water of density ρ at depth z (positive down), kg:
+//! `W(ρ, z) = m_b·(1 − ρ/ρ_b) − N·(B_s + V_s·(ρ − ρ_ref) + G_s·z/1000) − (B_f + V_f·(ρ − ρ_ref))`,
+//! with the paper's net buoyancies B_s, B_f holding at `ρ_ref`, displaced volumes V_s, V_f and
+//! the per-sphere gain G_s (kg per 1000 m) from `[buoyancy]`. It is affine in ρ and z
+//! ([`WeightLaw`]), which keeps every evaluation a handful of flops.
+//!
+//! **"Sinks" with a varying force.** The lander reaches the seabed only if the net weight stays
+//! positive all the way down, so the sinks check's value is the *minimum* net weight over the
+//! column from the surface to the seabed, reported with the depth where it occurs.
+//!
+//! **Steady descent time.** Eq. 11's `L / v_t` generalises to `T = ∫₀ᴸ dz / v_t(z)` with the
+//! local terminal velocity `v_t(z) = sqrt(g·W(z) / D_q)` (linear drag neglected, as in
+//! Appendix B), by Simpson's rule on a grid of at most [`GRID_SPACING_M`]. The steady landing
+//! velocity (and so Eq. 12's subsidence) is `v_t` at the seabed. With constant density and
+//! no gain this is exactly Eq. 11.
+
+use super::assess::{Steady, subsidence_mm};
+use super::descent::terminal_velocity_m_s;
+use super::lander::{self, DragCoefficients, Dynamics};
+use super::water::WaterColumn;
+use crate::mission::{Design, Mission};
+
+/// Largest spacing of the depth grid the steady integrals use, m.
+pub const GRID_SPACING_M: f64 = 25.0;
+
+/// A net weight in water `W = base + per_density·ρ + per_depth·z`, kg, with ρ in kg/m³ and z in
+/// m (positive down). Positive sinks (descent) or lifts (ascent, see the ascent module).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WeightLaw {
+    /// Constant part, kg.
+    pub base_kg: f64,
+    /// Change per kg/m³ of water density, m³ (minus the displaced volume).
+    pub per_density_m3: f64,
+    /// Change per metre of depth, kg/m.
+    pub per_depth_kg_m: f64,
+}
+
+impl WeightLaw {
+    /// The weight, kg, in water of density `density_kg_m3` at depth `depth_m`.
+    #[inline]
+    pub fn at(&self, density_kg_m3: f64, depth_m: f64) -> f64 {
+        self.base_kg + self.per_density_m3 * density_kg_m3 + self.per_depth_kg_m * depth_m
+    }
+}
+
+/// The density at which `[lander]`'s net buoyancies hold, kg/m³ (`[buoyancy]`, default the
+/// environment's density).
+pub fn reference_density_kg_m3(mission: &Mission) -> f64 {
+    mission
+        .buoyancy
+        .reference_density_kg_m3
+        .unwrap_or(mission.environment.water_density_kg_m3)
+}
+
+/// Whether the mission is the paper's model: constant density and constant buoyancies. Then
+/// every figure comes from the closed forms of [`super::lander`] unchanged.
+pub fn is_paper_model(mission: &Mission) -> bool {
+    mission.water.model == crate::mission::dive::WaterModel::Constant
+        && mission.buoyancy == crate::mission::dive::BuoyancySpec::default()
+}
+
+/// Net weight of the whole lander on its way down as a [`WeightLaw`] (module docs).
+pub fn descent_law(mission: &Mission, design: &Design) -> WeightLaw {
+    let l = &mission.lander;
+    let b = &mission.buoyancy;
+    let n = f64::from(design.spheres);
+    let rho_ref = reference_density_kg_m3(mission);
+    WeightLaw {
+        base_kg: design.ballast_kg
+            - n * (l.sphere_buoyancy_kg - b.sphere_volume_m3 * rho_ref)
+            - (l.frame_net_buoyancy_kg - b.frame_volume_m3 * rho_ref),
+        per_density_m3: -design.ballast_kg / l.ballast_density_kg_m3
+            - n * b.sphere_volume_m3
+            - b.frame_volume_m3,
+        per_depth_kg_m: -n * b.sphere_gain_kg_per_km / 1000.0,
+    }
+}
+
+/// The heave equation (Eq. 3) with a net force that follows the water column:
+/// `(M_RB + M_A)·dv/dt = g·W(ρ(z), z) − D_q·v|v| − D_l·v`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DiveHeave {
+    /// M_RB + M_A, kg.
+    pub mass_kg: f64,
+    /// g, m/s².
+    pub gravity_m_s2: f64,
+    /// Net weight law.
+    pub law: WeightLaw,
+    /// Drag coefficients.
+    pub drag: DragCoefficients,
+    /// The water.
+    pub column: WaterColumn,
+}
+
+impl DiveHeave {
+    /// The descent dynamics of `design` in `mission`'s water.
+    pub fn new(mission: &Mission, design: &Design, column: WaterColumn) -> Self {
+        DiveHeave {
+            mass_kg: lander::total_mass_kg(mission, design),
+            gravity_m_s2: mission.environment.gravity_m_s2,
+            law: descent_law(mission, design),
+            drag: lander::drag_coefficients(mission, design),
+            column,
+        }
+    }
+}
+
+impl Dynamics for DiveHeave {
+    #[inline]
+    fn acceleration_m_s2(&self, depth_m: f64, velocity_m_s: f64) -> f64 {
+        let w = self.law.at(self.column.density_kg_m3(depth_m), depth_m);
+        (self.gravity_m_s2 * w - self.drag.force_n(velocity_m_s)) / self.mass_kg
+    }
+}
+
+/// Nodes of a uniform depth grid from the surface to a depth, with the water density at each
+/// and Simpson weights, so the integrals over the column are dot products.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DepthGrid {
+    /// Node depths, m, from 0 to the seabed (an odd count ≥ 3).
+    pub depth_m: Vec<f64>,
+    /// Water density at each node, kg/m³.
+    pub density_kg_m3: Vec<f64>,
+    /// Simpson weights, m (they sum to the seabed depth).
+    pub weight_m: Vec<f64>,
+}
+
+impl DepthGrid {
+    /// A grid from 0 to `depth_m` with spacing at most [`GRID_SPACING_M`].
+    pub fn new(column: &WaterColumn, depth_m: f64) -> Self {
+        let depth_m = if depth_m.is_finite() && depth_m > 0.0 {
+            depth_m
+        } else {
+            0.0
+        };
+        let mut intervals = ((depth_m / GRID_SPACING_M).ceil() as usize).max(2);
+        if intervals % 2 == 1 {
+            intervals += 1;
+        }
+        let h = depth_m / intervals as f64;
+        let mut z = Vec::with_capacity(intervals + 1);
+        let mut rho = Vec::with_capacity(intervals + 1);
+        let mut w = Vec::with_capacity(intervals + 1);
+        for i in 0..=intervals {
+            let zi = i as f64 * h;
+            z.push(zi);
+            rho.push(column.density_kg_m3(zi));
+            let k = if i == 0 || i == intervals {
+                1.0
+            } else if i % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
+            w.push(k * h / 3.0);
+        }
+        DepthGrid {
+            depth_m: z,
+            density_kg_m3: rho,
+            weight_m: w,
+        }
+    }
+
+    /// The seabed depth, m.
+    pub fn seabed_m(&self) -> f64 {
+        self.depth_m.last().copied().unwrap_or(0.0)
+    }
+}
+
+/// The lowest value of a weight law over a grid and where it is: (kg, depth m). The density
+/// offset `density_offset_kg_m3` shifts the whole column (Monte Carlo).
+pub fn minimum_weight(law: &WeightLaw, grid: &DepthGrid, density_offset_kg_m3: f64) -> (f64, f64) {
+    let mut best = (f64::INFINITY, 0.0);
+    for (z, rho) in grid.depth_m.iter().zip(&grid.density_kg_m3) {
+        let w = law.at(rho + density_offset_kg_m3, *z);
+        // NaN (an unusable column) counts as the worst.
+        if w.is_nan() {
+            return (f64::NAN, *z);
+        }
+        if w < best.0 {
+            best = (w, *z);
+        }
+    }
+    best
+}
+
+/// `∫ dz / sqrt(g·W(z)/D_q)` over the grid, s; `None` if the weight is not positive everywhere.
+pub fn steady_time_s(
+    law: &WeightLaw,
+    grid: &DepthGrid,
+    gravity_m_s2: f64,
+    quadratic_n_s2_m2: f64,
+    density_offset_kg_m3: f64,
+) -> Option<f64> {
+    if quadratic_n_s2_m2.is_nan() || quadratic_n_s2_m2 <= 0.0 {
+        return None;
+    }
+    let mut sum = 0.0;
+    for ((z, rho), w) in grid
+        .depth_m
+        .iter()
+        .zip(&grid.density_kg_m3)
+        .zip(&grid.weight_m)
+    {
+        let weight = law.at(rho + density_offset_kg_m3, *z);
+        if weight.is_nan() || weight <= 0.0 {
+            return None;
+        }
+        sum += w * (quadratic_n_s2_m2 / (gravity_m_s2 * weight)).sqrt();
+    }
+    Some(sum)
+}
+
+/// Steady figures of a descent through a water column, with the extra facts a varying force
+/// brings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DiveSteady {
+    /// The figures in the shape of [`Steady`]: `net_weight_kg` is the minimum over the column
+    /// (the sinks check), `terminal_velocity_m_s` the seabed's, `descent_time_h` the integral.
+    pub steady: Steady,
+    /// Depth of the minimum net weight, m.
+    pub min_net_weight_depth_m: f64,
+    /// Net weight at the surface, kg.
+    pub surface_net_weight_kg: f64,
+    /// Net weight at the seabed, kg.
+    pub seabed_net_weight_kg: f64,
+    /// Water density at the surface, kg/m³.
+    pub surface_density_kg_m3: f64,
+    /// Water density at the seabed, kg/m³.
+    pub seabed_density_kg_m3: f64,
+}
+
+/// Steady figures of `design` descending to `depth_m` through `column` (module docs).
+pub fn steady_in(
+    mission: &Mission,
+    design: &Design,
+    depth_m: f64,
+    column: &WaterColumn,
+) -> DiveSteady {
+    let grid = DepthGrid::new(column, depth_m);
+    steady_on(mission, design, &grid)
+}
+
+/// [`steady_in`] on a grid built beforehand (the interactive and Monte Carlo paths reuse it).
+pub fn steady_on(mission: &Mission, design: &Design, grid: &DepthGrid) -> DiveSteady {
+    let g = mission.environment.gravity_m_s2;
+    let law = descent_law(mission, design);
+    let drag = lander::drag_coefficients(mission, design);
+    let (min_w, min_z) = minimum_weight(&law, grid, 0.0);
+    let seabed = grid.seabed_m();
+    let rho_top = grid.density_kg_m3.first().copied().unwrap_or(f64::NAN);
+    let rho_bottom = grid.density_kg_m3.last().copied().unwrap_or(f64::NAN);
+    let seabed_w = law.at(rho_bottom, seabed);
+    let reaches = min_w > 0.0;
+    let v = if reaches {
+        terminal_velocity_m_s(seabed_w * g, drag.quadratic_n_s2_m2)
+    } else {
+        None
+    };
+    let time_h = if reaches {
+        steady_time_s(&law, grid, g, drag.quadratic_n_s2_m2, 0.0).map(|t| t / 3600.0)
+    } else {
+        None
+    };
+    DiveSteady {
+        steady: Steady {
+            net_weight_kg: min_w,
+            net_force_n: min_w * g,
+            drag,
+            terminal_velocity_m_s: v,
+            descent_time_h: time_h,
+            subsidence_mm: v.map(|v| subsidence_mm(mission, v)),
+        },
+        min_net_weight_depth_m: min_z,
+        surface_net_weight_kg: law.at(rho_top, 0.0),
+        seabed_net_weight_kg: seabed_w,
+        surface_density_kg_m3: rho_top,
+        seabed_density_kg_m3: rho_bottom,
+    }
+}
+
+/// Steady figures of `design` at `depth_m` in `mission`'s own water: the paper's closed form
+/// when [`is_paper_model`], the column integrals otherwise.
+pub fn dive_steady(mission: &Mission, design: &Design, depth_m: f64) -> DiveSteady {
+    if is_paper_model(mission) {
+        let s = super::assess::paper_steady(mission, design, depth_m);
+        let rho = mission.environment.water_density_kg_m3;
+        DiveSteady {
+            steady: s,
+            min_net_weight_depth_m: 0.0,
+            surface_net_weight_kg: s.net_weight_kg,
+            seabed_net_weight_kg: s.net_weight_kg,
+            surface_density_kg_m3: rho,
+            seabed_density_kg_m3: rho,
+        }
+    } else {
+        steady_in(mission, design, depth_m, &super::water::column(mission))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mission::embedded;
+
+    #[test]
+    fn constant_water_law_is_the_papers_net_weight() {
+        let m = embedded();
+        let law = descent_law(&m, &m.design);
+        let w = law.at(m.environment.water_density_kg_m3, 1234.0);
+        assert!((w - lander::net_weight_kg(&m, &m.design)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn column_integral_reduces_to_eq_11_in_constant_water() {
+        let m = embedded();
+        let column = super::super::water::column(&m);
+        let s = steady_in(&m, &m.design, 5133.0, &column);
+        let paper = super::super::assess::paper_steady(&m, &m.design, 5133.0);
+        let (a, b) = (
+            s.steady.descent_time_h.expect("sinks"),
+            paper.descent_time_h.expect("sinks"),
+        );
+        assert!((a - b).abs() < 1e-12 * b, "{a} vs {b}");
+        assert!((s.steady.net_weight_kg - paper.net_weight_kg).abs() < 1e-9);
+    }
+
+    #[test]
+    fn displaced_volume_and_denser_water_lift_the_lander() {
+        let mut m = embedded();
+        m.buoyancy.sphere_volume_m3 = 0.04;
+        m.buoyancy.frame_volume_m3 = 0.3;
+        m.buoyancy.reference_density_kg_m3 = Some(1000.0);
+        let law = descent_law(&m, &m.design);
+        let at_ref = law.at(1000.0, 0.0);
+        let denser = law.at(1040.0, 0.0);
+        // 40 kg/m³ more: ballast loses 392·40/2869.69 = 5.46 kg, 5 spheres and the frame gain
+        // (5·0.04 + 0.3)·40 = 20 kg of lift.
+        assert!((at_ref - denser - (392.0 * 40.0 / 2869.69 + 20.0)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn buoyancy_gain_with_depth_lowers_the_deep_net_weight() {
+        let mut m = embedded();
+        m.buoyancy.sphere_gain_kg_per_km = 1.0;
+        let s = dive_steady(&m, &m.design, 5000.0);
+        assert!((s.surface_net_weight_kg - s.seabed_net_weight_kg - 25.0).abs() < 1e-9);
+        assert_eq!(s.min_net_weight_depth_m, 5000.0);
+        assert_eq!(s.steady.net_weight_kg, s.seabed_net_weight_kg);
+        // Slower than the paper's constant weight.
+        let paper = super::super::assess::paper_steady(&m, &m.design, 5000.0);
+        assert!(s.steady.descent_time_h > paper.descent_time_h);
+    }
+
+    #[test]
+    fn a_lander_that_stops_sinking_on_the_way_has_no_descent_time() {
+        let mut m = embedded();
+        // 40.4 kg at the surface, losing 5 spheres · 10 kg per km: zero near 808 m.
+        m.buoyancy.sphere_gain_kg_per_km = 10.0;
+        let s = dive_steady(&m, &m.design, 5133.0);
+        assert!(s.surface_net_weight_kg > 0.0);
+        assert!(s.steady.net_weight_kg < 0.0);
+        assert_eq!(s.steady.descent_time_h, None);
+        assert_eq!(s.steady.terminal_velocity_m_s, None);
+    }
+}

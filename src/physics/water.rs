@@ -1,0 +1,290 @@
+//! The water column: in-situ density against depth, precomputed once per mission into a table
+//! the heave dynamics interpolate (TEOS-10 through the `gsw` crate), or one constant density
+//! (the paper's 1000 kg/m³, `environment.water_density_kg_m3`).
+//!
+//! The table holds the density every [`TABLE_STEP_M`] from the surface to the profile's deepest
+//! point. At each node the profile's salinity and temperature are interpolated linearly in depth,
+//! converted to TEOS-10's Absolute Salinity and Conservative Temperature if they are given as
+//! practical salinity or potential temperature, the sea pressure is `gsw::p_from_z(−z, latitude)`
+//! and the density `gsw::rho(S_A, Θ, p)` (75-term polynomial; its published check range is
+//! 0–42 g/kg, −2–40 °C, 0–8000 dbar; deeper it is extrapolated smoothly). Below the table the
+//! deepest density holds.
+
+use std::sync::{Arc, OnceLock};
+
+use crate::mission::Mission;
+use crate::mission::dive::{SalinityScale, TemperatureScale, WaterModel, WaterSpec};
+
+/// Spacing of the density table, m. Density changes by about 0.045 kg/m³ per 10 m of depth
+/// from compression, so linear interpolation between nodes is exact to ~1e-5 kg/m³ in the deep
+/// water and to the profile's own resolution in the thermocline.
+pub const TABLE_STEP_M: f64 = 10.0;
+
+/// A TEOS-10 density table: the profile it was built from and the density at each node.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DensityTable {
+    /// The profile the table was computed from (to detect a changed mission).
+    pub spec: WaterSpec,
+    /// In-situ density at depth `i·TABLE_STEP_M`, kg/m³.
+    pub density_kg_m3: Vec<f64>,
+}
+
+/// The water column a descent runs through.
+#[derive(Debug, Clone, PartialEq)]
+pub enum WaterColumn {
+    /// One density everywhere, kg/m³.
+    Constant {
+        /// Density, kg/m³.
+        density_kg_m3: f64,
+    },
+    /// A TEOS-10 table (cheap to clone).
+    Table(Arc<DensityTable>),
+}
+
+/// Why a density could not be computed at some depth.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DensityError {
+    /// Depth of the failing node, m.
+    pub depth_m: f64,
+    /// What `gsw` said or what was wrong.
+    pub reason: String,
+}
+
+/// Linear interpolation of `values` given at strictly increasing `depths` at `z`, holding the
+/// end values outside. `hint` is the segment to start looking from (advanced in place), so a
+/// sweep down the column costs O(1) per point.
+pub(crate) fn interpolate(depths: &[f64], values: &[f64], z: f64, hint: &mut usize) -> f64 {
+    let n = depths.len().min(values.len());
+    if n == 0 {
+        return f64::NAN;
+    }
+    if n == 1 || z <= depths[0] {
+        return values[0];
+    }
+    if z >= depths[n - 1] {
+        return values[n - 1];
+    }
+    let mut i = (*hint).min(n - 2);
+    while i > 0 && depths[i] > z {
+        i -= 1;
+    }
+    while i + 2 < n && depths[i + 1] < z {
+        i += 1;
+    }
+    *hint = i;
+    let (z0, z1) = (depths[i], depths[i + 1]);
+    let u = (z - z0) / (z1 - z0);
+    values[i] + u * (values[i + 1] - values[i])
+}
+
+/// In-situ density, kg/m³, at depth `depth_m` for Absolute Salinity / Conservative Temperature
+/// obtained from the profile's scales.
+fn teos10_density(
+    spec: &WaterSpec,
+    depth_m: f64,
+    salinity: f64,
+    temperature_c: f64,
+) -> Result<f64, String> {
+    let sa = match spec.salinity_scale {
+        SalinityScale::Absolute => salinity,
+        SalinityScale::Practical => gsw::conversions::sr_from_sp(salinity),
+    };
+    let ct = match spec.temperature_scale {
+        TemperatureScale::Conservative => temperature_c,
+        TemperatureScale::Potential => gsw::conversions::ct_from_pt(sa, temperature_c)
+            .map_err(|e| format!("gsw::ct_from_pt: {e:?}"))?,
+    };
+    let p = gsw::conversions::p_from_z(-depth_m, spec.latitude_deg, None, None)
+        .map_err(|e| format!("gsw::p_from_z: {e:?}"))?;
+    let rho = gsw::volume::rho(sa, ct, p).map_err(|e| format!("gsw::rho: {e:?}"))?;
+    if rho.is_finite() && rho > 0.0 {
+        Ok(rho)
+    } else {
+        Err(format!("gsw::rho gave {rho}"))
+    }
+}
+
+/// Builds the TEOS-10 table of a profile; the first node that fails is reported.
+pub fn build_table(spec: &WaterSpec) -> Result<DensityTable, DensityError> {
+    let deepest = spec.depth_m.last().copied().unwrap_or(0.0);
+    if !(deepest.is_finite() && deepest >= 0.0) {
+        return Err(DensityError {
+            depth_m: deepest,
+            reason: "the profile has no usable depths".to_string(),
+        });
+    }
+    let nodes = (deepest / TABLE_STEP_M).ceil() as usize + 1;
+    let mut density = Vec::with_capacity(nodes);
+    let (mut hs, mut ht) = (0, 0);
+    for i in 0..nodes {
+        let z = i as f64 * TABLE_STEP_M;
+        let s = interpolate(&spec.depth_m, &spec.salinity, z, &mut hs);
+        let t = interpolate(&spec.depth_m, &spec.temperature_c, z, &mut ht);
+        let rho =
+            teos10_density(spec, z, s, t).map_err(|reason| DensityError { depth_m: z, reason })?;
+        density.push(rho);
+    }
+    Ok(DensityTable {
+        spec: spec.clone(),
+        density_kg_m3: density,
+    })
+}
+
+impl WaterColumn {
+    /// In-situ density at `depth_m`, kg/m³ (linear between table nodes; O(1)).
+    #[inline]
+    pub fn density_kg_m3(&self, depth_m: f64) -> f64 {
+        match self {
+            WaterColumn::Constant { density_kg_m3 } => *density_kg_m3,
+            WaterColumn::Table(t) => {
+                let d = &t.density_kg_m3;
+                let x = (depth_m / TABLE_STEP_M).max(0.0);
+                let i = x.floor() as usize;
+                if i + 1 >= d.len() {
+                    return d.last().copied().unwrap_or(f64::NAN);
+                }
+                let u = x - i as f64;
+                d[i] + u * (d[i + 1] - d[i])
+            }
+        }
+    }
+
+    /// Whether the density is the same at every depth.
+    pub fn is_constant(&self) -> bool {
+        matches!(self, WaterColumn::Constant { .. })
+    }
+
+    /// Deepest depth the column describes, m (infinite for a constant density).
+    pub fn max_depth_m(&self) -> f64 {
+        match self {
+            WaterColumn::Constant { .. } => f64::INFINITY,
+            WaterColumn::Table(t) => t.spec.depth_m.last().copied().unwrap_or(0.0),
+        }
+    }
+
+    /// A name for people: `constant 1000 kg/m³` or `TEOS-10 profile`.
+    pub fn describe(&self) -> String {
+        match self {
+            WaterColumn::Constant { density_kg_m3 } => {
+                format!("constant {density_kg_m3} kg/m³")
+            }
+            WaterColumn::Table(_) => "TEOS-10 profile".to_string(),
+        }
+    }
+}
+
+/// A per-mission cache of the TEOS-10 table, so callers that only hold a [`Mission`] (the
+/// optimiser, the sweep) pay for the table once. It compares equal to any other cache and is
+/// never serialised; a table is reused only while the mission's `[water]` is the one it was
+/// built from.
+#[derive(Debug, Clone, Default)]
+pub struct ColumnCache(OnceLock<Arc<DensityTable>>);
+
+impl PartialEq for ColumnCache {
+    fn eq(&self, _other: &Self) -> bool {
+        true
+    }
+}
+
+/// Stores a freshly built table of `mission`'s profile in its cache (the validator builds one
+/// anyway to check the profile).
+pub(crate) fn prime(mission: &Mission, table: DensityTable) {
+    if table.spec == mission.water {
+        let _ = mission.water_cache.0.set(Arc::new(table));
+    }
+}
+
+/// The water column of `mission` (its `[water]` table, or the constant
+/// `environment.water_density_kg_m3`). A TEOS-10 table is built on first use and cached in the
+/// mission. A profile whose density cannot be computed (only possible if the mission was changed
+/// after validation) gives NaN densities, which every check treats as a failure.
+pub fn column(mission: &Mission) -> WaterColumn {
+    match mission.water.model {
+        WaterModel::Constant => WaterColumn::Constant {
+            density_kg_m3: mission.environment.water_density_kg_m3,
+        },
+        WaterModel::Teos10 => {
+            if let Some(t) = mission.water_cache.0.get()
+                && t.spec == mission.water
+            {
+                return WaterColumn::Table(Arc::clone(t));
+            }
+            let table = Arc::new(
+                build_table(&mission.water).unwrap_or_else(|_| DensityTable {
+                    spec: mission.water.clone(),
+                    density_kg_m3: vec![f64::NAN],
+                }),
+            );
+            let _ = mission.water_cache.0.set(Arc::clone(&table));
+            WaterColumn::Table(table)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec() -> WaterSpec {
+        WaterSpec {
+            model: WaterModel::Teos10,
+            latitude_deg: 17.0,
+            salinity_scale: SalinityScale::Absolute,
+            temperature_scale: TemperatureScale::Conservative,
+            depth_m: vec![0.0, 100.0, 1000.0],
+            salinity: vec![35.0, 35.0, 34.7],
+            temperature_c: vec![28.0, 20.0, 4.0],
+        }
+    }
+
+    #[test]
+    fn interpolation_is_linear_and_holds_the_ends() {
+        let d = [0.0, 10.0, 30.0];
+        let v = [1.0, 2.0, 4.0];
+        let mut h = 0;
+        assert_eq!(interpolate(&d, &v, -5.0, &mut h), 1.0);
+        assert_eq!(interpolate(&d, &v, 5.0, &mut h), 1.5);
+        assert_eq!(interpolate(&d, &v, 20.0, &mut h), 3.0);
+        assert_eq!(interpolate(&d, &v, 40.0, &mut h), 4.0);
+        // Going back up after a deep look-up still finds the right segment.
+        assert_eq!(interpolate(&d, &v, 5.0, &mut h), 1.5);
+    }
+
+    #[test]
+    fn table_nodes_are_gsw_densities_and_grow_with_depth() {
+        let s = spec();
+        let t = build_table(&s).expect("valid");
+        assert_eq!(t.density_kg_m3.len(), 101);
+        let p = gsw::conversions::p_from_z(-1000.0, 17.0, None, None).expect("p");
+        let rho = gsw::volume::rho(34.7, 4.0, p).expect("rho");
+        assert!((t.density_kg_m3[100] - rho).abs() < 1e-9);
+        assert!(t.density_kg_m3.windows(2).all(|w| w[1] > w[0]));
+        let c = WaterColumn::Table(Arc::new(t));
+        // Surface sea water at 28 °C and 35 g/kg is about 1022 kg/m³; 1 km down about 1032.
+        assert!((c.density_kg_m3(0.0) - 1022.0).abs() < 1.0);
+        assert!((c.density_kg_m3(1000.0) - 1032.0).abs() < 1.5);
+        let mid = c.density_kg_m3(505.0);
+        assert!((mid - 0.5 * (c.density_kg_m3(500.0) + c.density_kg_m3(510.0))).abs() < 1e-9);
+        assert_eq!(c.density_kg_m3(5000.0), c.density_kg_m3(1000.0));
+    }
+
+    #[test]
+    fn practical_and_potential_scales_convert() {
+        let mut s = spec();
+        let absolute = build_table(&s).expect("valid");
+        s.salinity_scale = SalinityScale::Practical;
+        s.temperature_scale = TemperatureScale::Potential;
+        let converted = build_table(&s).expect("valid");
+        // S_R = 1.00471·S_P makes the water denser by about 0.13 kg/m³ at 35.
+        let d = converted.density_kg_m3[0] - absolute.density_kg_m3[0];
+        assert!(d > 0.05 && d < 0.3, "{d}");
+    }
+
+    #[test]
+    fn negative_salinity_is_reported_with_its_depth() {
+        let mut s = spec();
+        s.salinity = vec![35.0, -1.0, -1.0];
+        let e = build_table(&s).expect_err("negative salinity");
+        assert!(e.depth_m > 0.0 && e.depth_m <= 100.0, "{e:?}");
+    }
+}

@@ -1,0 +1,195 @@
+//! The whole dive (issue 6): sea water, and the paper's figures left untouched by it.
+
+mod common;
+
+use lander::mission::{self, Mission};
+use lander::physics::{self, dive, water};
+
+const SEAWATER: &str = include_str!("../missions/western-pacific-2021-seawater.toml");
+
+fn seawater() -> Mission {
+    mission::parse(SEAWATER, "seawater.toml").expect("the shipped sea-water mission is valid")
+}
+
+#[test]
+fn seawater_mission_is_the_default_plus_water_and_buoyancy() {
+    let sea = seawater();
+    let paper = mission::embedded();
+    assert_eq!(sea.lander, paper.lander);
+    assert_eq!(sea.drag, paper.drag);
+    assert_eq!(sea.design, paper.design);
+    assert_eq!(sea.site, paper.site);
+    assert!(!dive::is_paper_model(&sea));
+    assert!(dive::is_paper_model(&paper));
+    assert_ne!(sea.model_fingerprint(), paper.model_fingerprint());
+}
+
+#[test]
+fn default_tables_leave_the_fingerprint_and_figures_unchanged() {
+    let paper = mission::embedded();
+    let explicit = format!(
+        "{}\n[water]\nmodel = \"constant\"\n\n[buoyancy]\n",
+        mission::load::EMBEDDED_DEFAULT
+    );
+    let m = mission::parse(&explicit, "explicit.toml").expect("valid");
+    assert_eq!(m.model_fingerprint(), paper.model_fingerprint());
+    assert_eq!(
+        physics::steady(&m, &m.design, 5133.0),
+        physics::steady(&paper, &paper.design, 5133.0)
+    );
+}
+
+#[test]
+fn profile_density_is_realistic_sea_water() {
+    let sea = seawater();
+    let c = water::column(&sea);
+    let top = c.density_kg_m3(0.0);
+    let bottom = c.density_kg_m3(5133.0);
+    // Warm tropical surface water ~1021-1023, abyssal water at 5 km ~1050-1052 (in situ).
+    assert!((1020.5..1023.5).contains(&top), "{top}");
+    assert!((1049.0..1053.0).contains(&bottom), "{bottom}");
+    // Stable column: in-situ density never decreases with depth.
+    let mut last = 0.0;
+    for i in 0..=5133 {
+        let rho = c.density_kg_m3(f64::from(i));
+        assert!(rho >= last - 1e-9, "density falls at {i} m");
+        last = rho;
+    }
+}
+
+#[test]
+fn seawater_descent_simulation_agrees_with_the_column_integral() {
+    let sea = seawater();
+    let s = dive::dive_steady(&sea, &sea.design, 5133.0);
+    let steady_s = s.steady.descent_time_h.expect("sinks") * 3600.0;
+    let d = physics::simulate(&sea, &sea.design, 5133.0, 10.0);
+    let sim_s = d.outcome.landing_time_s().expect("lands");
+    // The simulation starts from rest: it lags the steady integral by the transient only
+    // (a few tens of seconds at most at this low speed), never leads it.
+    assert!(
+        sim_s > steady_s && sim_s - steady_s < 60.0,
+        "{sim_s} vs {steady_s}"
+    );
+    let v = d.outcome.landing_velocity_m_s().expect("lands");
+    let vt = s.steady.terminal_velocity_m_s.expect("sinks");
+    assert!((v - vt).abs() / vt < 5e-3, "{v} vs {vt}");
+}
+
+#[test]
+fn adaptive_and_reference_integrators_agree_in_a_water_column() {
+    let sea = seawater();
+    let depth = 800.0;
+    let a = physics::simulate(&sea, &sea.design, depth, 10.0);
+    let r = physics::simulate_reference(&sea, &sea.design, depth, 10.0);
+    let (ta, tr) = (
+        a.outcome.landing_time_s().expect("lands"),
+        r.outcome.landing_time_s().expect("lands"),
+    );
+    assert!((ta - tr).abs() < 1e-3, "{ta} vs {tr}");
+}
+
+#[test]
+fn sea_water_makes_the_sea_trial_design_lighter_and_slower() {
+    let sea = seawater();
+    let paper = mission::embedded();
+    let ps = physics::assess(&paper, &paper.design, 5133.0);
+    let ss = physics::assess(&sea, &sea.design, 5133.0);
+    assert!(ss.steady.net_weight_kg < ps.steady.net_weight_kg - 20.0);
+    assert!(ss.steady.descent_time_h > ps.steady.descent_time_h);
+    // The least net weight is at the seabed, where the water is densest.
+    let d = dive::dive_steady(&sea, &sea.design, 5133.0);
+    assert_eq!(d.min_net_weight_depth_m, 5133.0);
+    assert!(d.surface_net_weight_kg > d.steady.net_weight_kg);
+}
+
+#[test]
+fn ballast_only_density_effect_is_the_ballast_weight_in_water() {
+    // Without displaced volumes only the ballast's weight in water changes with density.
+    let mut sea = seawater();
+    sea.buoyancy = Default::default();
+    let paper = mission::embedded();
+    let d = dive::dive_steady(&sea, &sea.design, 5133.0);
+    let rho = d.seabed_density_kg_m3;
+    let expected = physics::lander::net_weight_kg(&paper, &paper.design)
+        - sea.design.ballast_kg * (rho - 1000.0) / sea.lander.ballast_density_kg_m3;
+    assert!((d.seabed_net_weight_kg - expected).abs() < 1e-9);
+}
+
+#[test]
+fn simulate_json_reports_the_water() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/missions/western-pacific-2021-seawater.toml"
+    );
+    let (code, out, err) = common::run(&["simulate", path, "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+    assert_eq!(v["water_model"], "TEOS-10 profile");
+    assert_eq!(v["min_net_weight_depth_m"], 5133.0);
+    let top = v["surface_density_kg_m3"].as_f64().expect("number");
+    assert!(top > 1020.0);
+    let (code, _, err) = common::run(&["simulate", path, "--depth", "6000"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("--depth = 6000") && err.contains("water.depth_m"),
+        "{err}"
+    );
+}
+
+/// The README's sea-water table: every row recomputed from the library.
+#[test]
+fn readme_seawater_table_and_capture_match_the_model() {
+    let readme = include_str!("../README.md");
+    let sea = seawater();
+    let paper = mission::embedded();
+    let landing =
+        |m: &Mission, d: &lander::mission::Design| match physics::simulate(m, d, 5133.0, 60.0)
+            .outcome
+        {
+            physics::Outcome::Landed { time_s, .. } => format!("{:.2} h", time_s / 3600.0),
+            physics::Outcome::Stalled { depth_m, .. } => format!("stops at {depth_m:.0} m"),
+            other => format!("{other:?}"),
+        };
+    let table = include_str!("data/paper-table5-pareto.csv");
+    let mut rows = 0;
+    for line in table.lines().filter(|l| !l.starts_with('#')).skip(1) {
+        let f: Vec<f64> = line
+            .split(',')
+            .map(|x| x.trim().parse().expect("num"))
+            .collect();
+        let d = lander::mission::Design {
+            spheres: f[0] as u32,
+            ballast_kg: f[1],
+            plate_area_m2: f[2],
+        };
+        let row = format!(
+            "| {} | {:.1} | {:.2} | {:+.1} | {:+.1} | {} | {} |",
+            d.spheres,
+            d.ballast_kg,
+            d.plate_area_m2,
+            physics::steady(&paper, &d, 5133.0).net_weight_kg,
+            physics::steady(&sea, &d, 5133.0).net_weight_kg,
+            landing(&paper, &d),
+            landing(&sea, &d)
+        );
+        assert!(readme.contains(&row), "README lacks {row}");
+        rows += 1;
+    }
+    assert_eq!(rows, 12);
+    // The capture of `lander simulate missions/western-pacific-2021-seawater.toml`.
+    let (code, out, _) = common::run(&["simulate", "missions/western-pacific-2021-seawater.toml"]);
+    assert_eq!(code, 0);
+    assert!(readme.contains(&out), "README lacks the capture:\n{out}");
+    // Volumes set to 0: the ballast alone, 7.0 kg lighter and 2.65 h.
+    let mut ballast_only = seawater();
+    ballast_only.buoyancy.sphere_volume_m3 = 0.0;
+    ballast_only.buoyancy.frame_volume_m3 = 0.0;
+    let d = dive::dive_steady(&ballast_only, &ballast_only.design, 5133.0);
+    let lighter =
+        physics::steady(&paper, &paper.design, 5133.0).net_weight_kg - d.seabed_net_weight_kg;
+    assert!(readme.contains(&format!("{lighter:.1} kg lighter at the seabed")));
+    assert!(readme.contains(&format!(
+        "lands after {}.",
+        landing(&ballast_only, &ballast_only.design)
+    )));
+}
