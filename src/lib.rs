@@ -8,4 +8,5 @@ pub mod fsutil;
 pub mod mission;
 pub mod optimize;
 pub mod physics;
+pub mod plan;
 pub mod sweep;

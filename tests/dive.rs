@@ -193,3 +193,65 @@ fn readme_seawater_table_and_capture_match_the_model() {
         landing(&ballast_only, &ballast_only.design)
     )));
 }
+
+#[test]
+fn simulate_json_has_the_ascent_and_the_surfacing_time() {
+    let (code, out, err) = common::run(&["simulate", "--format", "json", "--release-after", "3"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+    let va = v["ascent_velocity_m_s"].as_f64().expect("number");
+    let ta = v["ascent_time_h"].as_f64().expect("number");
+    // 215 kg of lift against 1178 N·s²/m² of drag: about 1.34 m/s, 5133 m in about 1.07 h.
+    assert!(
+        (va - (215.0_f64 * 9.8 / 1178.1).sqrt()).abs() < 0.01,
+        "{va}"
+    );
+    assert!((ta - 5133.0 / va / 3600.0).abs() < 0.01, "{ta}");
+    let landing = v["simulated_descent_time_h"].as_f64().expect("number");
+    let surfacing = v["surfacing_time_h"].as_f64().expect("number");
+    assert!((surfacing - (landing + 3.0 + ta)).abs() < 1e-9);
+    assert_eq!(v["release_after_h"], 3.0);
+    // Without a plan there is no surfacing time.
+    let (_, out, _) = common::run(&["simulate", "--format", "json"]);
+    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+    assert!(v["surfacing_time_h"].is_null());
+    assert!(v["ascent_time_h"].is_number());
+}
+
+#[test]
+fn readme_ascent_lines_match_the_command() {
+    let readme = include_str!("../README.md");
+    let (code, out, _) = common::run(&["simulate", "--release-after", "2"]);
+    assert_eq!(code, 0);
+    for prefix in ["Ascent after release", "Surfaces"] {
+        let line = out
+            .lines()
+            .find(|l| l.starts_with(prefix))
+            .expect("line in output");
+        assert!(readme.contains(line), "README lacks {line}");
+    }
+}
+
+#[test]
+fn dropped_hardware_slows_the_ascent() {
+    let mut m = mission::embedded();
+    let light = lander::physics::ascent::ascent(&m, &m.design, 5133.0);
+    m.ascent.dropped_hardware_mass_kg = 30.0;
+    m.ascent.dropped_hardware_weight_in_water_kg = 26.0;
+    let heavy = lander::physics::ascent::ascent(&m, &m.design, 5133.0);
+    assert!((light.lift_at_seabed_kg - heavy.lift_at_seabed_kg - 26.0).abs() < 1e-9);
+    assert!(heavy.time_h > light.time_h);
+}
+
+#[test]
+fn ascent_in_sea_water_matches_its_simulation() {
+    let sea = seawater();
+    let a = lander::physics::ascent::ascent(&sea, &sea.design, 5133.0);
+    let sim = lander::physics::ascent::simulate_ascent(&sea, &sea.design, 5133.0, 60.0);
+    let t = sim.outcome.landing_time_s().expect("surfaces") / 3600.0;
+    let q = a.time_h.expect("rises");
+    assert!((t - q).abs() / t < 2e-4, "{t} vs {q}");
+    // Denser deep water lifts the spheres and frame more: faster leaving the seabed.
+    let v_top = sim.outcome.landing_velocity_m_s().expect("surfaces");
+    assert!(a.velocity_m_s.expect("rises") > v_top);
+}

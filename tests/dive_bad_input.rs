@@ -141,3 +141,34 @@ fn bad_latitude_volume_and_model() {
     let (code, out, err, _) = run_with(&["simulate"], "model = \"teos10\"", "model = \"eos80\"");
     assert_error(code, &out, &err, &["bad.toml:", "unknown variant `eos80`"]);
 }
+
+#[test]
+fn bad_release_time_and_dropped_hardware() {
+    let (code, out, err) = run(&["simulate", "--release-after", "nan"]);
+    assert_error(code, &out, &err, &["--release-after = nan", "[0, 1000] h"]);
+    let (code, out, err, _) = run_with(
+        &["simulate"],
+        "release_after_h = 2.0",
+        "release_after_h = -2.0",
+    );
+    assert_error(
+        code,
+        &out,
+        &err,
+        &["bad.toml:", "ascent.release_after_h = -2", "[0, 1000] h"],
+    );
+    let (code, out, err, _) = run_with(
+        &["simulate"],
+        "dropped_hardware_weight_in_water_kg = 0.0",
+        "dropped_hardware_weight_in_water_kg = 5.0",
+    );
+    assert_error(
+        code,
+        &out,
+        &err,
+        &[
+            "ascent.dropped_hardware_weight_in_water_kg = 5",
+            "at most ascent.dropped_hardware_mass_kg",
+        ],
+    );
+}

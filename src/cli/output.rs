@@ -89,24 +89,59 @@ pub struct Report {
     pub surface_net_weight_kg: f64,
     /// Depth of the least net weight, m (the sinks check is taken there).
     pub min_net_weight_depth_m: f64,
+    /// Net lift after release at the seabed, kg (spheres and frame less dropped hardware).
+    pub ascent_lift_kg: f64,
+    /// Terminal ascent velocity leaving the seabed, m/s; null if it does not rise.
+    pub ascent_velocity_m_s: Option<f64>,
+    /// Time from release to the surface, h; null if it does not rise.
+    pub ascent_time_h: Option<f64>,
+    /// Planned time on the seabed before release, h; null if none is planned.
+    pub release_after_h: Option<f64>,
+    /// Time from the drop to the surfacing, h (simulated landing + bottom time + ascent); null
+    /// without a planned release.
+    pub surfacing_time_h: Option<f64>,
 }
 
 /// Assesses and simulates the resolved design.
 pub fn build(r: &Resolved, reference: bool, sample_interval_s: f64) -> (Report, Descent) {
+    build_with(r, reference, sample_interval_s, None)
+}
+
+/// [`build`] with a planned time on the seabed before release, h (`None`: the mission's).
+pub fn build_with(
+    r: &Resolved,
+    reference: bool,
+    sample_interval_s: f64,
+    release_after_h: Option<f64>,
+) -> (Report, Descent) {
     let a = physics::assess(&r.mission, &r.design, r.depth_m);
     let descent = if reference {
         physics::simulate_reference(&r.mission, &r.design, r.depth_m, sample_interval_s)
     } else {
         physics::simulate(&r.mission, &r.design, r.depth_m, sample_interval_s)
     };
-    (report(r, &a, &descent, reference), descent)
+    let plan = crate::plan::plan(&r.mission, &r.design, r.depth_m, release_after_h);
+    (report(r, &a, &descent, &plan, reference), descent)
 }
 
-fn report(r: &Resolved, a: &Assessment, d: &Descent, reference: bool) -> Report {
-    let water = physics::dive::dive_steady(&r.mission, &r.design, r.depth_m);
+fn report(
+    r: &Resolved,
+    a: &Assessment,
+    d: &Descent,
+    plan: &crate::plan::DivePlan,
+    reference: bool,
+) -> Report {
+    let water = &plan.steady;
+    let landing_h = d.outcome.landing_time_s().map(|t| t / 3600.0);
     let mut warnings: Vec<String> = a.warnings.iter().map(ToString::to_string).collect();
     if !matches!(d.outcome, Outcome::Landed { .. }) {
         warnings.push(format!("simulated descent: {}", d.outcome.describe()));
+    }
+    if !plan.ascent.rises() {
+        warnings.push(format!(
+            "does not rise after release: least lift {:.1} kg at {:.0} m",
+            plan.ascent.min_lift_kg, plan.ascent.min_lift_depth_m
+        ));
     }
     Report {
         mission: r.mission.name.clone(),
@@ -138,6 +173,11 @@ fn report(r: &Resolved, a: &Assessment, d: &Descent, reference: bool) -> Report 
         seabed_density_kg_m3: water.seabed_density_kg_m3,
         surface_net_weight_kg: water.surface_net_weight_kg,
         min_net_weight_depth_m: water.min_net_weight_depth_m,
+        ascent_lift_kg: plan.ascent.lift_at_seabed_kg,
+        ascent_velocity_m_s: plan.ascent.velocity_m_s,
+        ascent_time_h: plan.ascent.time_h,
+        release_after_h: plan.release_after_h,
+        surfacing_time_h: landing_h.and_then(|t| plan.surfacing_time_h(Some(t))),
     }
 }
 
@@ -261,7 +301,29 @@ pub fn text(r: &Report) -> String {
             "Subsidence",
             format!("{}  (Eq. 12)", opt(r.subsidence_mm, 1, "mm")),
         ),
+        (
+            "Ascent after release",
+            match (r.ascent_velocity_m_s, r.ascent_time_h) {
+                (Some(v), Some(t)) => format!(
+                    "{v:.3} m/s, {t:.2} h to the surface (lift {:.1} kg)",
+                    r.ascent_lift_kg
+                ),
+                _ => format!(
+                    "does not rise: lift {:.1} kg after release",
+                    r.ascent_lift_kg
+                ),
+            },
+        ),
     ]);
+    if let Some(h) = r.release_after_h {
+        rows.push((
+            "Surfaces",
+            match r.surfacing_time_h {
+                Some(t) => format!("{t:.2} h after the drop ({h:.2} h on the seabed)"),
+                None => "—".to_string(),
+            },
+        ));
+    }
     for (label, value) in rows {
         line(format!("{label:<26}{value}"));
     }
@@ -297,6 +359,9 @@ pub fn csv(r: &Report) -> Result<String, csv::Error> {
         "simulated_descent_time_h",
         "landing_velocity_m_s",
         "subsidence_mm",
+        "ascent_velocity_m_s",
+        "ascent_time_h",
+        "surfacing_time_h",
         "feasible",
     ]
     .iter()
@@ -315,6 +380,9 @@ pub fn csv(r: &Report) -> Result<String, csv::Error> {
         csv_opt(r.simulated_descent_time_h),
         csv_opt(r.landing_velocity_m_s),
         csv_opt(r.subsidence_mm),
+        csv_opt(r.ascent_velocity_m_s),
+        csv_opt(r.ascent_time_h),
+        csv_opt(r.surfacing_time_h),
         r.feasible.to_string(),
     ];
     for c in &r.checks {

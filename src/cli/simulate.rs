@@ -29,6 +29,10 @@ pub struct SimulateArgs {
     /// Simulink ode4) instead of the adaptive one. Slower; same answer to 1e-6.
     #[arg(long)]
     pub reference: bool,
+    /// Hours on the seabed before the weight stack is released (0-1000). Default: the mission's
+    /// `ascent.release_after_h`, if any. Gives the surfacing time after the drop.
+    #[arg(long, value_name = "H", allow_negative_numbers = true)]
+    pub release_after: Option<f64>,
 }
 
 impl SimulateArgs {
@@ -46,6 +50,7 @@ impl SimulateArgs {
             trace: None,
             trace_interval: 1.0,
             reference: false,
+            release_after: None,
         }
     }
 }
@@ -73,8 +78,17 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode, CliError> {
             args.trace_interval
         )));
     }
+    if let Some(h) = args.release_after {
+        crate::mission::dive::release_after("--release-after", h)
+            .map_err(|e| CliError::Usage(e.to_string()))?;
+    }
     let resolved = args.design.resolve()?;
-    let (report, descent) = output::build(&resolved, args.reference, args.trace_interval);
+    let (report, descent) = output::build_with(
+        &resolved,
+        args.reference,
+        args.trace_interval,
+        args.release_after,
+    );
     if let Some(path) = &args.trace {
         let csv = trace_csv(&descent).map_err(|e| CliError::Output(e.to_string()))?;
         write_atomic(path, csv.as_bytes()).map_err(CliError::Output)?;

@@ -84,6 +84,24 @@ pub struct BuoyancySpec {
     pub sphere_gain_kg_per_km: f64,
 }
 
+/// The ascent after the acoustic release drops the weight stack (`[ascent]`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct AscentSpec {
+    /// Mass in air of the hardware dropped with the weight stack besides the ballast (e.g. the
+    /// bearing bracket), kg. It is part of `lander.frame_mass_kg` and of the frame's buoyancy.
+    pub dropped_hardware_mass_kg: f64,
+    /// Weight in water of that hardware at the reference density, kg (positive: it sinks).
+    pub dropped_hardware_weight_in_water_kg: f64,
+    /// Added mass in heave without the weight stack, kg. Default: `lander.added_mass_kg`.
+    pub added_mass_kg: Option<f64>,
+    /// Scale on the descent's drag coefficients for the ascent, dimensionless (the paper has no
+    /// CFD of the ascent; 1 keeps the same drag model). Default 1.
+    pub drag_scale: Option<f64>,
+    /// Planned time on the seabed before the release, h. `--release-after` overrides it.
+    pub release_after_h: Option<f64>,
+}
+
 use super::error::FieldError;
 use super::schema::Mission;
 use super::validate::{err, fmt_value, range};
@@ -258,5 +276,44 @@ pub fn validate(m: &Mission) -> Result<(), FieldError> {
         Some((100.0, false)),
         "kg per 1000 m",
     )?;
+    validate_ascent(m)
+}
+
+/// Checks a planned time on the seabed before release, h: [0, 1000].
+pub fn release_after(key: &str, hours: f64) -> Result<(), FieldError> {
+    range(key, hours, Some((0.0, false)), Some((1000.0, false)), "h")
+}
+
+fn validate_ascent(m: &Mission) -> Result<(), FieldError> {
+    let a = &m.ascent;
+    range(
+        "ascent.dropped_hardware_mass_kg",
+        a.dropped_hardware_mass_kg,
+        Some((0.0, false)),
+        Some((m.lander.frame_mass_kg, true)),
+        "kg (less than lander.frame_mass_kg)",
+    )?;
+    range(
+        "ascent.dropped_hardware_weight_in_water_kg",
+        a.dropped_hardware_weight_in_water_kg,
+        None,
+        Some((a.dropped_hardware_mass_kg, false)),
+        "kg (at most ascent.dropped_hardware_mass_kg: its volume cannot be negative)",
+    )?;
+    if let Some(v) = a.added_mass_kg {
+        range("ascent.added_mass_kg", v, Some((0.0, false)), None, "kg")?;
+    }
+    if let Some(v) = a.drag_scale {
+        range(
+            "ascent.drag_scale",
+            v,
+            Some((0.0, true)),
+            Some((100.0, false)),
+            "",
+        )?;
+    }
+    if let Some(v) = a.release_after_h {
+        release_after("ascent.release_after_h", v)?;
+    }
     Ok(())
 }

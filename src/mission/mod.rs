@@ -40,6 +40,9 @@ impl Mission {
             if !schema::is_default(&self.buoyancy) {
                 map.insert("buoyancy".into(), serde_json::json!(self.buoyancy));
             }
+            if !schema::is_default(&self.ascent) {
+                map.insert("ascent".into(), serde_json::json!(self.ascent));
+            }
         }
         let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
         for byte in model.to_string().bytes() {

@@ -38,6 +38,9 @@ pub struct Mission {
     /// How buoyancy changes with density and depth (optional; default constant, the paper).
     #[serde(default, skip_serializing_if = "is_default")]
     pub buoyancy: super::dive::BuoyancySpec,
+    /// The ascent after release (optional; default: only the weight stack is dropped).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub ascent: super::dive::AscentSpec,
     /// Cache of the TEOS-10 density table built from `water` (never serialised; compares equal).
     #[serde(skip)]
     pub water_cache: crate::physics::water::ColumnCache,

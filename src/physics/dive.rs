@@ -214,6 +214,83 @@ pub fn steady_time_s(
     Some(sum)
 }
 
+/// Terminal velocity with the linear drag term, m/s: the positive root of
+/// `D_q·v² + D_l·v = F`. `None` if the force is not positive or there is no quadratic drag.
+#[inline]
+pub fn terminal_velocity_linear_m_s(force_n: f64, drag: &DragCoefficients) -> Option<f64> {
+    let (q, l) = (drag.quadratic_n_s2_m2, drag.linear_n_s_m);
+    if force_n.is_nan() || force_n <= 0.0 || q.is_nan() || q <= 0.0 {
+        return None;
+    }
+    let v = 2.0 * force_n / (l + (l * l + 4.0 * q * force_n).sqrt());
+    (v.is_finite() && v > 0.0).then_some(v)
+}
+
+/// A quasi-steady passage through the column: the body moves at the local terminal velocity
+/// (quadratic and linear drag) everywhere, after starting from rest.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Passage {
+    /// Time for the passage, s: `∫ dz / v(z)` plus the start-up lag `τ·ln 2` of a start from
+    /// rest under quadratic drag, `τ = M / (D_q·v₀)` (from `v = v₀·tanh(t/τ)`).
+    pub time_s: f64,
+    /// Terminal velocity where the passage starts, m/s.
+    pub start_velocity_m_s: f64,
+    /// Terminal velocity where it ends (the landing velocity of a descent), m/s.
+    pub end_velocity_m_s: f64,
+}
+
+/// The quasi-steady passage of a body of inertia `mass_kg` driven by `g·law` against `drag`
+/// through `grid` (offset by `density_offset_kg_m3`), downward from the surface or, with
+/// `upward`, from the seabed to the surface. `None` if the driving weight is not positive
+/// everywhere on the way. This is the Monte Carlo's evaluation: the time constant τ ≈ 7 s is
+/// tiny against a descent of hours, so the body is at its local terminal velocity except in
+/// the first few τ (tested against the full simulation).
+pub fn passage(
+    law: &WeightLaw,
+    grid: &DepthGrid,
+    gravity_m_s2: f64,
+    drag: &DragCoefficients,
+    mass_kg: f64,
+    density_offset_kg_m3: f64,
+    upward: bool,
+) -> Option<Passage> {
+    let (q, l) = (drag.quadratic_n_s2_m2, drag.linear_n_s_m);
+    if q.is_nan() || q <= 0.0 {
+        return None;
+    }
+    let mut sum = 0.0;
+    for ((z, rho), w) in grid
+        .depth_m
+        .iter()
+        .zip(&grid.density_kg_m3)
+        .zip(&grid.weight_m)
+    {
+        let f = gravity_m_s2 * law.at(rho + density_offset_kg_m3, *z);
+        if f.is_nan() || f <= 0.0 {
+            return None;
+        }
+        // 1/v for the positive root of q·v² + l·v = f.
+        sum += w * (l + (l * l + 4.0 * q * f).sqrt()) / (2.0 * f);
+    }
+    let at = |i: usize| {
+        let f = gravity_m_s2
+            * law.at(
+                grid.density_kg_m3[i] + density_offset_kg_m3,
+                grid.depth_m[i],
+            );
+        terminal_velocity_linear_m_s(f, drag)
+    };
+    let last = grid.depth_m.len().checked_sub(1)?;
+    let (top, bottom) = (at(0)?, at(last)?);
+    let (start, end) = if upward { (bottom, top) } else { (top, bottom) };
+    let lag_s = mass_kg / (q * start) * std::f64::consts::LN_2;
+    Some(Passage {
+        time_s: sum + lag_s,
+        start_velocity_m_s: start,
+        end_velocity_m_s: end,
+    })
+}
+
 /// Steady figures of a descent through a water column, with the extra facts a varying force
 /// brings.
 #[derive(Debug, Clone, Copy, PartialEq)]

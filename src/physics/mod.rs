@@ -1,6 +1,7 @@
 //! The paper's heave model: forces ([`lander`]), the descent ([`descent`]) and the constraint
 //! checks ([`assess`]). Pure: no I/O, no terminal.
 
+pub mod ascent;
 pub mod assess;
 pub mod descent;
 pub mod dive;

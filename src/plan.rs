@@ -1,0 +1,116 @@
+//! The whole dive at a glance: descent through the mission's water, the seabed, the ascent after
+//! release (and, when the mission has one, the drift in the current). Pure and cheap (a few
+//! microseconds: no ODE, the quasi-steady passages of [`crate::physics::dive`]), so the TUI can
+//! call [`plan`] on every keystroke; the CLI and the pre-dive sheet use the same figures.
+
+use crate::mission::{Design, Mission};
+use crate::physics::ascent::{self, Ascent};
+use crate::physics::dive::{self, DepthGrid, DiveSteady, Passage};
+use crate::physics::{lander, water};
+
+/// The figures of one planned dive.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DivePlan {
+    /// The design.
+    pub design: Design,
+    /// Seabed depth, m.
+    pub depth_m: f64,
+    /// Steady descent figures (the checks' values).
+    pub steady: DiveSteady,
+    /// Quasi-steady descent from rest (linear drag and start-up lag included): landing time and
+    /// velocity; `None` if it does not reach the seabed.
+    pub descent: Option<Passage>,
+    /// The ascent after release from the seabed.
+    pub ascent: Ascent,
+    /// Planned time on the seabed before release, h (`ascent.release_after_h` or an override).
+    pub release_after_h: Option<f64>,
+}
+
+impl DivePlan {
+    /// Time from the drop to the landing, h (quasi-steady).
+    pub fn landing_time_h(&self) -> Option<f64> {
+        self.descent.map(|p| p.time_s / 3600.0)
+    }
+
+    /// Time from the drop to the surfacing, h: `landing` (default the quasi-steady landing
+    /// time; the CLI passes the simulated one), the planned bottom time and the ascent.
+    /// `None` without a planned release or if it does not land or rise.
+    pub fn surfacing_time_h(&self, landing_time_h: Option<f64>) -> Option<f64> {
+        let landing = landing_time_h.or(self.landing_time_h())?;
+        Some(landing + self.release_after_h? + self.ascent.time_h?)
+    }
+}
+
+/// Plans the dive of `design` to `depth_m` in `mission`'s water, released `release_after_h`
+/// hours after landing (`None`: the mission's `ascent.release_after_h`).
+pub fn plan(
+    mission: &Mission,
+    design: &Design,
+    depth_m: f64,
+    release_after_h: Option<f64>,
+) -> DivePlan {
+    let column = water::column(mission);
+    let grid = DepthGrid::new(&column, depth_m);
+    plan_on(mission, design, &grid, release_after_h)
+}
+
+/// [`plan`] on a depth grid built beforehand.
+pub fn plan_on(
+    mission: &Mission,
+    design: &Design,
+    grid: &DepthGrid,
+    release_after_h: Option<f64>,
+) -> DivePlan {
+    let steady = if dive::is_paper_model(mission) {
+        dive::dive_steady(mission, design, grid.seabed_m())
+    } else {
+        dive::steady_on(mission, design, grid)
+    };
+    let descent = dive::passage(
+        &dive::descent_law(mission, design),
+        grid,
+        mission.environment.gravity_m_s2,
+        &lander::drag_coefficients(mission, design),
+        lander::total_mass_kg(mission, design),
+        0.0,
+        false,
+    );
+    DivePlan {
+        design: *design,
+        depth_m: grid.seabed_m(),
+        steady,
+        descent,
+        ascent: ascent::ascent_on(mission, design, grid),
+        release_after_h: release_after_h.or(mission.ascent.release_after_h),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mission::embedded;
+    use crate::physics;
+
+    #[test]
+    fn quasi_steady_landing_matches_the_simulation() {
+        let m = embedded();
+        let p = plan(&m, &m.design, 5133.0, Some(2.0));
+        let d = physics::simulate(&m, &m.design, 5133.0, 60.0);
+        let t = d.outcome.landing_time_s().expect("lands") / 3600.0;
+        let q = p.landing_time_h().expect("lands");
+        assert!((t - q).abs() / t < 2e-4, "{t} vs {q}");
+        let v = d.outcome.landing_velocity_m_s().expect("lands");
+        let pv = p.descent.expect("lands").end_velocity_m_s;
+        assert!((v - pv).abs() / v < 1e-3, "{v} vs {pv}");
+    }
+
+    #[test]
+    fn surfacing_is_landing_plus_bottom_time_plus_ascent() {
+        let m = embedded();
+        let p = plan(&m, &m.design, 5133.0, Some(2.0));
+        let s = p.surfacing_time_h(Some(2.5)).expect("planned");
+        assert!((s - (2.5 + 2.0 + p.ascent.time_h.expect("rises"))).abs() < 1e-12);
+        let none = plan(&m, &m.design, 5133.0, None);
+        assert_eq!(none.surfacing_time_h(None), None);
+    }
+}
