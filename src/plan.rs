@@ -6,6 +6,7 @@
 use crate::mission::{Design, Mission};
 use crate::physics::ascent::{self, Ascent};
 use crate::physics::dive::{self, DepthGrid, DiveSteady, Passage};
+use crate::physics::drift::{self, CurrentGrid, Drift};
 use crate::physics::{lander, water};
 
 /// The figures of one planned dive.
@@ -24,6 +25,8 @@ pub struct DivePlan {
     pub ascent: Ascent,
     /// Planned time on the seabed before release, h (`ascent.release_after_h` or an override).
     pub release_after_h: Option<f64>,
+    /// Drift in the mission's current; `None` without a current profile or if it does not land.
+    pub drift: Option<Drift>,
 }
 
 impl DivePlan {
@@ -66,15 +69,24 @@ pub fn plan_on(
     } else {
         dive::steady_on(mission, design, grid)
     };
-    let descent = dive::passage(
-        &dive::descent_law(mission, design),
-        grid,
-        mission.environment.gravity_m_s2,
-        &lander::drag_coefficients(mission, design),
-        lander::total_mass_kg(mission, design),
-        0.0,
-        false,
-    );
+    let g = mission.environment.gravity_m_s2;
+    let law = dive::descent_law(mission, design);
+    let drag = lander::drag_coefficients(mission, design);
+    let mass = lander::total_mass_kg(mission, design);
+    let descent = dive::passage(&law, grid, g, &drag, mass, 0.0, false);
+    let drift = CurrentGrid::new(&mission.current, grid).and_then(|current| {
+        let landing = drift::passage_offset(&law, grid, &current, g, &drag, mass, false)?;
+        let surfacing = drift::passage_offset(
+            &ascent::ascent_law(mission, design),
+            grid,
+            &current,
+            g,
+            &ascent::ascent_drag(mission, design),
+            ascent::ascent_mass_kg(mission),
+            true,
+        );
+        Some(Drift { landing, surfacing })
+    });
     DivePlan {
         design: *design,
         depth_m: grid.seabed_m(),
@@ -82,6 +94,7 @@ pub fn plan_on(
         descent,
         ascent: ascent::ascent_on(mission, design, grid),
         release_after_h: release_after_h.or(mission.ascent.release_after_h),
+        drift,
     }
 }
 

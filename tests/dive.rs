@@ -255,3 +255,94 @@ fn ascent_in_sea_water_matches_its_simulation() {
     let v_top = sim.outcome.landing_velocity_m_s().expect("surfaces");
     assert!(a.velocity_m_s.expect("rises") > v_top);
 }
+
+/// The current at depth `z` from the mission's profile, (east, north) m/s, interpolated the
+/// way the docs say: linearly in components.
+fn current_at(m: &Mission, z: f64) -> (f64, f64) {
+    let c = &m.current;
+    let i = c
+        .depth_m
+        .windows(2)
+        .position(|w| z <= w[1])
+        .unwrap_or(c.depth_m.len() - 2);
+    let u = ((z - c.depth_m[i]) / (c.depth_m[i + 1] - c.depth_m[i])).clamp(0.0, 1.0);
+    let comp = |k: usize| {
+        let (s, d) = (c.speed_m_s[k], c.toward_deg[k].to_radians());
+        (s * d.sin(), s * d.cos())
+    };
+    let (a, b) = (comp(i), comp(i + 1));
+    (a.0 + u * (b.0 - a.0), a.1 + u * (b.1 - a.1))
+}
+
+#[test]
+fn drift_agrees_with_the_current_integrated_along_the_simulated_descent() {
+    let sea = seawater();
+    let p = lander::plan::plan(&sea, &sea.design, 5133.0, None);
+    let drift = p.drift.expect("the sea-water mission has a current");
+    // Integrate the current over the full simulation's time series (1 s samples).
+    let d = physics::simulate(&sea, &sea.design, 5133.0, 1.0);
+    let (mut east, mut north) = (0.0, 0.0);
+    for w in d.samples.windows(2) {
+        let dt = w[1].t_s - w[0].t_s;
+        let (e0, n0) = current_at(&sea, w[0].depth_m);
+        let (e1, n1) = current_at(&sea, w[1].depth_m);
+        east += 0.5 * dt * (e0 + e1);
+        north += 0.5 * dt * (n0 + n1);
+    }
+    let sim = (
+        east.hypot(north),
+        east.atan2(north).to_degrees().rem_euclid(360.0),
+    );
+    let got = (drift.landing.distance_m(), drift.landing.bearing_deg());
+    assert!((sim.0 - got.0).abs() < 2.0, "{sim:?} vs {got:?}");
+    assert!((sim.1 - got.1).abs() < 0.5, "{sim:?} vs {got:?}");
+    // The same for the ascent.
+    let a = lander::physics::ascent::simulate_ascent(&sea, &sea.design, 5133.0, 1.0);
+    let (mut east, mut north) = (0.0, 0.0);
+    for w in a.samples.windows(2) {
+        let dt = w[1].t_s - w[0].t_s;
+        let (e0, n0) = current_at(&sea, w[0].depth_m);
+        let (e1, n1) = current_at(&sea, w[1].depth_m);
+        east += 0.5 * dt * (e0 + e1);
+        north += 0.5 * dt * (n0 + n1);
+    }
+    let up = drift.surfacing.expect("rises");
+    assert!((east.hypot(north) - up.distance_m()).abs() < 1.0);
+}
+
+#[test]
+fn simulate_json_has_the_drift() {
+    let (code, out, err) = common::run(&[
+        "simulate",
+        "missions/western-pacific-2021-seawater.toml",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+    let d = v["landing_offset_m"].as_f64().expect("number");
+    let b = v["landing_bearing_deg"].as_f64().expect("number");
+    let s = v["surfacing_offset_m"].as_f64().expect("number");
+    // A westward surface current and south-westward deep flow: lands a few hundred metres
+    // to the south-west, surfaces further on.
+    assert!(d > 100.0 && d < 2000.0, "{d}");
+    assert!((180.0..280.0).contains(&b), "{b}");
+    assert!(s > 10.0 && s < d, "{s}");
+    // No current profile: no drift figures rather than a made-up zero.
+    let (_, out, _) = common::run(&["simulate", "--format", "json"]);
+    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+    assert!(v["landing_offset_m"].is_null());
+}
+
+#[test]
+fn readme_drift_lines_match_the_command() {
+    let readme = include_str!("../README.md");
+    let (_, out, _) = common::run(&["simulate", "missions/western-pacific-2021-seawater.toml"]);
+    let lines: Vec<&str> = out.lines().collect();
+    let i = lines
+        .iter()
+        .position(|l| l.starts_with("Drift"))
+        .expect("drift line");
+    let block = format!("```\n{}\n{}\n```", lines[i], lines[i + 1]);
+    assert!(readme.contains(&block), "README lacks {block}");
+}

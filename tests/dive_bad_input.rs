@@ -172,3 +172,43 @@ fn bad_release_time_and_dropped_hardware() {
         ],
     );
 }
+
+#[test]
+fn bad_current_profile() {
+    let (code, out, err, _) = run_with(
+        &["simulate"],
+        "depth_m =    [0.0,   100.0, 300.0,",
+        "depth_m =    [0.0,   300.0, 100.0,",
+    );
+    assert_error(
+        code,
+        &out,
+        &err,
+        &["current.depth_m[2] = 100", "increasing order"],
+    );
+    let (code, out, err, _) = run_with(
+        &["simulate"],
+        "toward_deg = [270.0,",
+        "toward_deg = [360.0,",
+    );
+    assert_error(
+        code,
+        &out,
+        &err,
+        &["current.toward_deg[0] = 360", "[0, 360)"],
+    );
+    let (code, out, err, _) =
+        run_with(&["simulate"], "speed_m_s =  [0.25,", "speed_m_s =  [-0.25,");
+    assert_error(code, &out, &err, &["current.speed_m_s[0] = -0.25", "m/s"]);
+    let (code, out, err, _) = run_with(
+        &["simulate"],
+        "4000.0, 5500.0]\nspeed_m_s",
+        "4000.0, 5000.0]\nspeed_m_s",
+    );
+    assert_error(
+        code,
+        &out,
+        &err,
+        &["current.depth_m[7] = 5000", "must reach the seabed"],
+    );
+}

@@ -100,6 +100,18 @@ pub struct Report {
     /// Time from the drop to the surfacing, h (simulated landing + bottom time + ascent); null
     /// without a planned release.
     pub surfacing_time_h: Option<f64>,
+    /// Distance of the landing point from the drop point, m; null without a current profile.
+    pub landing_offset_m: Option<f64>,
+    /// Bearing of the landing point from the drop point, degrees clockwise from north.
+    pub landing_bearing_deg: Option<f64>,
+    /// Distance of the surfacing point from the landing point, m.
+    pub surfacing_offset_m: Option<f64>,
+    /// Bearing of the surfacing point from the landing point, degrees clockwise from north.
+    pub surfacing_bearing_deg: Option<f64>,
+    /// Distance of the surfacing point from the drop point, m.
+    pub surfacing_from_drop_m: Option<f64>,
+    /// Bearing of the surfacing point from the drop point, degrees clockwise from north.
+    pub surfacing_from_drop_bearing_deg: Option<f64>,
 }
 
 /// Assesses and simulates the resolved design.
@@ -178,6 +190,21 @@ fn report(
         ascent_time_h: plan.ascent.time_h,
         release_after_h: plan.release_after_h,
         surfacing_time_h: landing_h.and_then(|t| plan.surfacing_time_h(Some(t))),
+        landing_offset_m: plan.drift.map(|d| d.landing.distance_m()),
+        landing_bearing_deg: plan.drift.map(|d| d.landing.bearing_deg()),
+        surfacing_offset_m: plan.drift.and_then(|d| d.surfacing).map(|o| o.distance_m()),
+        surfacing_bearing_deg: plan
+            .drift
+            .and_then(|d| d.surfacing)
+            .map(|o| o.bearing_deg()),
+        surfacing_from_drop_m: plan
+            .drift
+            .and_then(|d| d.surfacing_from_drop())
+            .map(|o| o.distance_m()),
+        surfacing_from_drop_bearing_deg: plan
+            .drift
+            .and_then(|d| d.surfacing_from_drop())
+            .map(|o| o.bearing_deg()),
     }
 }
 
@@ -324,6 +351,25 @@ pub fn text(r: &Report) -> String {
             },
         ));
     }
+    if let (Some(d), Some(b)) = (r.landing_offset_m, r.landing_bearing_deg) {
+        rows.push((
+            "Drift",
+            format!("lands {d:.0} m from the drop, bearing {b:03.0}°"),
+        ));
+        if let (Some(d), Some(b), Some(dd), Some(bd)) = (
+            r.surfacing_offset_m,
+            r.surfacing_bearing_deg,
+            r.surfacing_from_drop_m,
+            r.surfacing_from_drop_bearing_deg,
+        ) {
+            rows.push((
+                "",
+                format!(
+                    "surfaces {d:.0} m from the landing, bearing {b:03.0}° ({dd:.0} m, {bd:03.0}° from the drop)"
+                ),
+            ));
+        }
+    }
     for (label, value) in rows {
         line(format!("{label:<26}{value}"));
     }
@@ -362,6 +408,9 @@ pub fn csv(r: &Report) -> Result<String, csv::Error> {
         "ascent_velocity_m_s",
         "ascent_time_h",
         "surfacing_time_h",
+        "landing_offset_m",
+        "landing_bearing_deg",
+        "surfacing_offset_m",
         "feasible",
     ]
     .iter()
@@ -383,6 +432,9 @@ pub fn csv(r: &Report) -> Result<String, csv::Error> {
         csv_opt(r.ascent_velocity_m_s),
         csv_opt(r.ascent_time_h),
         csv_opt(r.surfacing_time_h),
+        csv_opt(r.landing_offset_m),
+        csv_opt(r.landing_bearing_deg),
+        csv_opt(r.surfacing_offset_m),
         r.feasible.to_string(),
     ];
     for c in &r.checks {

@@ -102,6 +102,19 @@ pub struct AscentSpec {
     pub release_after_h: Option<f64>,
 }
 
+/// A current profile (`[current]`): speed and the direction the water flows toward at each
+/// depth, from the surface to at least the seabed. Empty: no current.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CurrentSpec {
+    /// Profile depths, m, strictly increasing from 0 to at least the seabed.
+    pub depth_m: Vec<f64>,
+    /// Current speed at each depth, m/s.
+    pub speed_m_s: Vec<f64>,
+    /// Direction the current flows toward, degrees clockwise from true north.
+    pub toward_deg: Vec<f64>,
+}
+
 use super::error::FieldError;
 use super::schema::Mission;
 use super::validate::{err, fmt_value, range};
@@ -197,6 +210,18 @@ pub fn covers_depth(key: &str, m: &Mission, depth_m: f64) -> Result<(), FieldErr
                 ),
             ));
         }
+    }
+    if let Some(&deepest) = m.current.depth_m.last()
+        && depth_m > deepest
+    {
+        return Err(err(
+            key,
+            fmt_value(depth_m),
+            format!(
+                "is deeper than the current profile (current.depth_m reaches {} m): extend it",
+                fmt_value(deepest)
+            ),
+        ));
     }
     Ok(())
 }
@@ -314,6 +339,36 @@ fn validate_ascent(m: &Mission) -> Result<(), FieldError> {
     }
     if let Some(v) = a.release_after_h {
         release_after("ascent.release_after_h", v)?;
+    }
+    validate_current(m)
+}
+
+fn validate_current(m: &Mission) -> Result<(), FieldError> {
+    let c = &m.current;
+    if c.depth_m.is_empty() && c.speed_m_s.is_empty() && c.toward_deg.is_empty() {
+        return Ok(());
+    }
+    profile_depths("current.depth_m", &c.depth_m, m.site.depth_m)?;
+    let n = c.depth_m.len();
+    same_length("current.speed_m_s", &c.speed_m_s, "current.depth_m", n)?;
+    same_length("current.toward_deg", &c.toward_deg, "current.depth_m", n)?;
+    for (i, &v) in c.speed_m_s.iter().enumerate() {
+        range(
+            &format!("current.speed_m_s[{i}]"),
+            v,
+            Some((0.0, false)),
+            Some((10.0, false)),
+            "m/s",
+        )?;
+    }
+    for (i, &v) in c.toward_deg.iter().enumerate() {
+        range(
+            &format!("current.toward_deg[{i}]"),
+            v,
+            Some((0.0, false)),
+            Some((360.0, true)),
+            "degrees clockwise from north",
+        )?;
     }
     Ok(())
 }

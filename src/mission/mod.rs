@@ -43,6 +43,9 @@ impl Mission {
             if !schema::is_default(&self.ascent) {
                 map.insert("ascent".into(), serde_json::json!(self.ascent));
             }
+            if !schema::is_default(&self.current) {
+                map.insert("current".into(), serde_json::json!(self.current));
+            }
         }
         let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
         for byte in model.to_string().bytes() {

@@ -41,6 +41,9 @@ pub struct Mission {
     /// The ascent after release (optional; default: only the weight stack is dropped).
     #[serde(default, skip_serializing_if = "is_default")]
     pub ascent: super::dive::AscentSpec,
+    /// The current profile (optional; default none).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub current: super::dive::CurrentSpec,
     /// Cache of the TEOS-10 density table built from `water` (never serialised; compares equal).
     #[serde(skip)]
     pub water_cache: crate::physics::water::ColumnCache,

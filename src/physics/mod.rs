@@ -5,6 +5,7 @@ pub mod ascent;
 pub mod assess;
 pub mod descent;
 pub mod dive;
+pub mod drift;
 pub mod lander;
 pub mod water;
 
