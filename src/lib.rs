@@ -6,6 +6,7 @@ pub mod cli;
 pub mod divelog;
 pub mod fsutil;
 pub mod mission;
+pub mod montecarlo;
 pub mod optimize;
 pub mod physics;
 pub mod plan;

@@ -212,3 +212,31 @@ fn bad_current_profile() {
         &["current.depth_m[7] = 5000", "must reach the seabed"],
     );
 }
+
+#[test]
+fn negative_uncertainties() {
+    let (code, out, err, _) = run_with(
+        &["simulate"],
+        "drag_scale_rel = 0.10",
+        "drag_scale_rel = -0.10",
+    );
+    assert_error(
+        code,
+        &out,
+        &err,
+        &["bad.toml:", "uncertainty.drag_scale_rel = -0.1", "[0, 1]"],
+    );
+    let (code, out, err, _) = run_with(&["simulate"], "ballast_kg = 2.0", "ballast_kg = -2.0");
+    assert_error(
+        code,
+        &out,
+        &err,
+        &["uncertainty.ballast_kg = -2", "[0, 1000] kg"],
+    );
+    let (code, out, err, _) = run_with(
+        &["simulate"],
+        "water_density_kg_m3 = 0.5",
+        "water_density_kg_m3 = nan",
+    );
+    assert_error(code, &out, &err, &["uncertainty.water_density_kg_m3 = nan"]);
+}

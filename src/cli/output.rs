@@ -112,6 +112,9 @@ pub struct Report {
     pub surfacing_from_drop_m: Option<f64>,
     /// Bearing of the surfacing point from the drop point, degrees clockwise from north.
     pub surfacing_from_drop_bearing_deg: Option<f64>,
+    /// The Monte Carlo over the declared uncertainties, when asked for (`--monte-carlo N`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub monte_carlo: Option<crate::montecarlo::MonteCarlo>,
 }
 
 /// Assesses and simulates the resolved design.
@@ -205,6 +208,7 @@ fn report(
             .drift
             .and_then(|d| d.surfacing_from_drop())
             .map(|o| o.bearing_deg()),
+        monte_carlo: None,
     }
 }
 
@@ -379,10 +383,45 @@ pub fn text(r: &Report) -> String {
         line(format!("  {l}"));
     }
     line(summary_line(&r.checks));
+    if let Some(mc) = &r.monte_carlo {
+        for l in monte_carlo_lines(mc) {
+            line(l);
+        }
+    }
     for w in &r.warnings {
         line(format!("warning: {w}"));
     }
     out
+}
+
+/// The Monte Carlo block of the text summary.
+pub fn monte_carlo_lines(mc: &crate::montecarlo::MonteCarlo) -> Vec<String> {
+    let p = |x: Option<crate::montecarlo::Percentiles>, decimals: usize, unit: &str| match x {
+        Some(q) => format!(
+            "{:.decimals$} / {:.decimals$} / {:.decimals$} {unit}",
+            q.p5, q.p50, q.p95
+        ),
+        None => "—".to_string(),
+    };
+    let f = &mc.failure_probability;
+    vec![
+        String::new(),
+        format!(
+            "Monte Carlo               {} samples, seed {}, {} land (p5 / p50 / p95)",
+            mc.samples, mc.seed, mc.landed
+        ),
+        format!("  descent time            {}", p(mc.descent_time_h, 2, "h")),
+        format!(
+            "  landing velocity        {}",
+            p(mc.landing_velocity_m_s, 3, "m/s")
+        ),
+        format!("  subsidence              {}", p(mc.subsidence_mm, 1, "mm")),
+        format!("  ascent time             {}", p(mc.ascent_time_h, 2, "h")),
+        format!(
+            "  P(fail)                 sinks {:.3}, descent time {:.3}, subsidence {:.3}, rises {:.3}",
+            f.sinks, f.descent_time, f.subsidence, f.rises
+        ),
+    ]
 }
 
 fn csv_opt(value: Option<f64>) -> String {

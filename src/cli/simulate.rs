@@ -8,6 +8,7 @@ use clap::Args;
 use super::args::{DesignArgs, Format};
 use super::{CliError, EXIT_OK, output, print};
 use crate::fsutil::write_atomic;
+use crate::montecarlo;
 use crate::physics::Descent;
 
 /// Arguments of `simulate`.
@@ -33,6 +34,14 @@ pub struct SimulateArgs {
     /// `ascent.release_after_h`, if any. Gives the surfacing time after the drop.
     #[arg(long, value_name = "H", allow_negative_numbers = true)]
     pub release_after: Option<f64>,
+    /// Run a Monte Carlo of N samples (1-10000000) over the mission's [uncertainty] table:
+    /// percentiles of descent time, landing velocity, subsidence and ascent time, and the
+    /// probability that each check fails.
+    #[arg(long, value_name = "N")]
+    pub monte_carlo: Option<usize>,
+    /// Seed of the Monte Carlo (same seed, same result on any machine and thread count).
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    pub seed: u64,
 }
 
 impl SimulateArgs {
@@ -51,6 +60,8 @@ impl SimulateArgs {
             trace_interval: 1.0,
             reference: false,
             release_after: None,
+            monte_carlo: None,
+            seed: 1,
         }
     }
 }
@@ -82,13 +93,43 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode, CliError> {
         crate::mission::dive::release_after("--release-after", h)
             .map_err(|e| CliError::Usage(e.to_string()))?;
     }
+    if let Some(n) = args.monte_carlo
+        && !(1..=montecarlo::MAX_SAMPLES).contains(&n)
+    {
+        return Err(CliError::Usage(format!(
+            "--monte-carlo = {n}: must be a whole number of samples from 1 to {}",
+            montecarlo::MAX_SAMPLES
+        )));
+    }
     let resolved = args.design.resolve()?;
-    let (report, descent) = output::build_with(
+    let (mut report, descent) = output::build_with(
         &resolved,
         args.reference,
         args.trace_interval,
         args.release_after,
     );
+    if let Some(samples) = args.monte_carlo {
+        let options = montecarlo::Options {
+            samples,
+            seed: args.seed,
+            threads: 0,
+        };
+        let mc = montecarlo::run(
+            &resolved.mission,
+            &resolved.design,
+            resolved.depth_m,
+            &options,
+        )
+        .map_err(|e| CliError::Usage(format!("--monte-carlo: {e}")))?;
+        if resolved.mission.uncertainty.is_zero() {
+            report.warnings.push(
+                "Monte Carlo: the mission declares no [uncertainty]; every sample is the \
+                 nominal design"
+                    .to_string(),
+            );
+        }
+        report.monte_carlo = Some(mc);
+    }
     if let Some(path) = &args.trace {
         let csv = trace_csv(&descent).map_err(|e| CliError::Output(e.to_string()))?;
         write_atomic(path, csv.as_bytes()).map_err(CliError::Output)?;

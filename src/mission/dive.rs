@@ -115,6 +115,30 @@ pub struct CurrentSpec {
     pub toward_deg: Vec<f64>,
 }
 
+/// Declared uncertainties (`[uncertainty]`), each one standard deviation of an independent
+/// normal error. Zero: exact.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct UncertaintySpec {
+    /// Relative standard deviation of the drag scale (0.1 = 10 %).
+    pub drag_scale_rel: f64,
+    /// Relative standard deviation of the added mass.
+    pub added_mass_rel: f64,
+    /// Standard deviation of each sphere's net buoyancy, kg (spheres independent).
+    pub sphere_buoyancy_kg: f64,
+    /// Standard deviation of the ballast mass, kg.
+    pub ballast_kg: f64,
+    /// Standard deviation of the water density, kg/m³ (an offset of the whole column).
+    pub water_density_kg_m3: f64,
+}
+
+impl UncertaintySpec {
+    /// Whether every declared uncertainty is zero.
+    pub fn is_zero(&self) -> bool {
+        *self == UncertaintySpec::default()
+    }
+}
+
 use super::error::FieldError;
 use super::schema::Mission;
 use super::validate::{err, fmt_value, range};
@@ -340,7 +364,42 @@ fn validate_ascent(m: &Mission) -> Result<(), FieldError> {
     if let Some(v) = a.release_after_h {
         release_after("ascent.release_after_h", v)?;
     }
-    validate_current(m)
+    validate_current(m)?;
+    validate_uncertainty(m)
+}
+
+fn validate_uncertainty(m: &Mission) -> Result<(), FieldError> {
+    let u = &m.uncertainty;
+    for (key, v, hi, unit) in [
+        (
+            "uncertainty.drag_scale_rel",
+            u.drag_scale_rel,
+            1.0,
+            "(a fraction of the drag scale)",
+        ),
+        (
+            "uncertainty.added_mass_rel",
+            u.added_mass_rel,
+            1.0,
+            "(a fraction of the added mass)",
+        ),
+        (
+            "uncertainty.sphere_buoyancy_kg",
+            u.sphere_buoyancy_kg,
+            100.0,
+            "kg per sphere",
+        ),
+        ("uncertainty.ballast_kg", u.ballast_kg, 1000.0, "kg"),
+        (
+            "uncertainty.water_density_kg_m3",
+            u.water_density_kg_m3,
+            100.0,
+            "kg/m³",
+        ),
+    ] {
+        range(key, v, Some((0.0, false)), Some((hi, false)), unit)?;
+    }
+    Ok(())
 }
 
 fn validate_current(m: &Mission) -> Result<(), FieldError> {

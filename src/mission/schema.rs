@@ -44,6 +44,9 @@ pub struct Mission {
     /// The current profile (optional; default none).
     #[serde(default, skip_serializing_if = "is_default")]
     pub current: super::dive::CurrentSpec,
+    /// Declared uncertainties for the Monte Carlo (optional; default none).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub uncertainty: super::dive::UncertaintySpec,
     /// Cache of the TEOS-10 density table built from `water` (never serialised; compares equal).
     #[serde(skip)]
     pub water_cache: crate::physics::water::ColumnCache,

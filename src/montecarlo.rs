@@ -1,0 +1,478 @@
+//! Monte Carlo over the mission's declared uncertainties (`[uncertainty]`): percentiles of the
+//! descent time, landing velocity, subsidence and ascent time, and how often each check fails.
+//!
+//! **Errors drawn.** Each sample draws five independent standard normals `z₁…z₅`: the drag
+//! scale `× (1 + σ_d·z₁)` (descent and ascent), the added mass `× (1 + σ_a·z₂)`, the spheres'
+//! total net buoyancy `+ σ_s·√N·z₃` kg (N independent spheres), the ballast mass `+ σ_b·z₄`
+//! kg (its weight in water and its inertia), and the water density `+ σ_ρ·z₅` kg/m³ over the
+//! whole column. Factors are floored at 1 % so a drag or mass never turns negative.
+//!
+//! **Evaluation.** A full ODE per sample is too slow for 10 000 samples in 50 ms, so each
+//! sample is the quasi-steady passage of [`crate::physics::dive::passage`]: the lander moves at
+//! its local terminal velocity (quadratic and linear drag) everywhere except the start-up lag.
+//! The time constant τ = M/(D_q·v) ≈ 7 s is tiny against hours of descent, so the landing
+//! velocity is the seabed's terminal velocity; the integration tests check this against the
+//! full simulation. Each sample's checks: sinks (net weight positive all the way down),
+//! descent time from rest ≤ limit, subsidence at the landing velocity ≤ limit, and *rises*
+//! (lift positive all the way up after release). A sample that does not land fails the time
+//! and subsidence checks too and is left out of the landing percentiles.
+//!
+//! **Reproducible.** Samples are drawn in chunks of [`CHUNK`]; chunk `c` uses
+//! `ChaCha8Rng::seed_from_u64(seed)` on stream `c`, so a seed gives the same samples on any
+//! machine and for any thread count (the chunks are only shared out among threads).
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+
+use crate::mission::{Design, Mission};
+use crate::physics::ascent;
+use crate::physics::dive::{self, DepthGrid, WeightLaw};
+use crate::physics::{lander, water};
+
+/// Samples per random stream.
+pub const CHUNK: usize = 256;
+/// Most samples accepted.
+pub const MAX_SAMPLES: usize = 10_000_000;
+/// Depth levels of the arrival-time band (every 5 % of the seabed depth, surface included).
+pub const BAND_LEVELS: usize = 21;
+/// Smallest factor a drawn drag scale or added mass is floored at.
+const MIN_FACTOR: f64 = 0.01;
+
+/// How to run the Monte Carlo.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Options {
+    /// Number of samples, 1 to [`MAX_SAMPLES`].
+    pub samples: usize,
+    /// Random seed.
+    pub seed: u64,
+    /// Worker threads; 0 uses every available core. The result does not depend on it.
+    pub threads: usize,
+}
+
+/// Why a Monte Carlo could not run.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum McError {
+    /// Zero or too many samples.
+    #[error("samples = {0}: must be a whole number from 1 to {MAX_SAMPLES}")]
+    Samples(usize),
+}
+
+/// The 5th, 50th and 95th percentiles of a figure (linear interpolation between order
+/// statistics).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Percentiles {
+    /// 5th percentile.
+    pub p5: f64,
+    /// Median.
+    pub p50: f64,
+    /// 95th percentile.
+    pub p95: f64,
+}
+
+/// The fraction of samples failing each check.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FailureProbability {
+    /// Net weight not positive somewhere on the way down.
+    pub sinks: f64,
+    /// Descent time over the limit (or no landing).
+    pub descent_time: f64,
+    /// Subsidence over the limit (or no landing).
+    pub subsidence: f64,
+    /// Lift not positive somewhere on the way up after release.
+    pub rises: f64,
+}
+
+/// Arrival time at one depth: the band around the descent curve.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct BandPoint {
+    /// Depth, m.
+    pub depth_m: f64,
+    /// Time from the drop to this depth, s, over the samples that land.
+    pub time_s: Percentiles,
+}
+
+/// The result of a Monte Carlo run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MonteCarlo {
+    /// Samples drawn.
+    pub samples: usize,
+    /// Seed used.
+    pub seed: u64,
+    /// Samples that reach the seabed.
+    pub landed: usize,
+    /// Descent time from rest, h (samples that land).
+    pub descent_time_h: Option<Percentiles>,
+    /// Landing velocity, m/s.
+    pub landing_velocity_m_s: Option<Percentiles>,
+    /// Subsidence, mm (Eq. 12).
+    pub subsidence_mm: Option<Percentiles>,
+    /// Ascent time from release to the surface, h (samples that rise).
+    pub ascent_time_h: Option<Percentiles>,
+    /// Probability that each check fails.
+    pub failure_probability: FailureProbability,
+    /// Arrival-time percentiles every 5 % of the depth (samples that land).
+    pub band: Vec<BandPoint>,
+}
+
+/// Everything a sample needs, computed once per run.
+struct Prepared<'a> {
+    grid: &'a DepthGrid,
+    band_nodes: [usize; BAND_LEVELS],
+    g: f64,
+    descent: WeightLaw,
+    ascent: WeightLaw,
+    drag: lander::DragCoefficients,
+    ascent_drag: lander::DragCoefficients,
+    rigid_mass_kg: f64,
+    added_mass_kg: f64,
+    ascent_rigid_mass_kg: f64,
+    ascent_added_mass_kg: f64,
+    ballast_density_kg_m3: f64,
+    sigma: [f64; 5],
+    spheres_sqrt: f64,
+    slope: f64,
+    intercept: f64,
+    max_time_s: f64,
+    max_subsidence_mm: f64,
+}
+
+/// One sample's figures; NaN where they do not exist.
+#[derive(Debug, Clone, Copy)]
+struct Outcome {
+    sinks: bool,
+    descent_time_s: f64,
+    landing_velocity_m_s: f64,
+    ascent_time_s: f64,
+    band_s: [f64; BAND_LEVELS],
+}
+
+impl Default for Outcome {
+    fn default() -> Self {
+        Outcome {
+            sinks: false,
+            descent_time_s: f64::NAN,
+            landing_velocity_m_s: f64::NAN,
+            ascent_time_s: f64::NAN,
+            band_s: [f64::NAN; BAND_LEVELS],
+        }
+    }
+}
+
+/// A standard normal pair by the Box–Muller transform from two uniform draws.
+#[inline]
+fn normal_pair(rng: &mut ChaCha8Rng) -> (f64, f64) {
+    // Uniforms in (0, 1]: 53 random bits, shifted away from 0 for the logarithm.
+    let u1 = ((rng.next_u64() >> 11) as f64 + 1.0) * (1.0 / (1u64 << 53) as f64);
+    let u2 = (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
+    let r = (-2.0 * u1.ln()).sqrt();
+    let a = std::f64::consts::TAU * u2;
+    (r * a.cos(), r * a.sin())
+}
+
+/// 1/v for the terminal velocity under force `f` with drag `q·v² + l·v`.
+#[inline]
+fn inverse_speed(f: f64, q: f64, l: f64) -> f64 {
+    (l + (l * l + 4.0 * q * f).sqrt()) / (2.0 * f)
+}
+
+impl Prepared<'_> {
+    fn evaluate(&self, z: [f64; 5]) -> Outcome {
+        let [sd, sa, ss, sb, sr] = self.sigma;
+        let k_drag = (1.0 + sd * z[0]).max(MIN_FACTOR);
+        let k_added = (1.0 + sa * z[1]).max(MIN_FACTOR);
+        let d_buoyancy = ss * self.spheres_sqrt * z[2];
+        let d_ballast = sb * z[3];
+        let d_rho = sr * z[4];
+        let law = WeightLaw {
+            base_kg: self.descent.base_kg + d_ballast - d_buoyancy,
+            per_density_m3: self.descent.per_density_m3 - d_ballast / self.ballast_density_kg_m3,
+            per_depth_kg_m: self.descent.per_depth_kg_m,
+        };
+        let (q, l) = (
+            self.drag.quadratic_n_s2_m2 * k_drag,
+            self.drag.linear_n_s_m * k_drag,
+        );
+        let mass = self.rigid_mass_kg + d_ballast + self.added_mass_kg * k_added;
+        let grid = self.grid;
+        let n = grid.depth_m.len();
+        let h3 = grid.weight_m[0];
+        let mut out = Outcome::default();
+        // Descent: one pass for the sinks check, the time integral and the band.
+        let mut sum = 0.0;
+        let mut level = 0;
+        let mut sinks = true;
+        let mut last_f = f64::NAN;
+        for i in 0..n {
+            let f = self.g * law.at(grid.density_kg_m3[i] + d_rho, grid.depth_m[i]);
+            if f.is_nan() || f <= 0.0 {
+                sinks = false;
+                break;
+            }
+            let inv = inverse_speed(f, q, l);
+            sum += grid.weight_m[i] * inv;
+            if level < BAND_LEVELS && self.band_nodes[level] == i {
+                // Simpson's partial sum up to an even node counts that node once, not twice.
+                let end_correction = if i == 0 || i + 1 == n { 0.0 } else { h3 * inv };
+                out.band_s[level] = sum - end_correction;
+                level += 1;
+            }
+            last_f = f;
+        }
+        out.sinks = sinks;
+        if sinks && q > 0.0 {
+            let f0 = self.g * law.at(grid.density_kg_m3[0] + d_rho, 0.0);
+            let lag = mass / (q / inverse_speed(f0, q, l)) * std::f64::consts::LN_2;
+            out.descent_time_s = sum + lag;
+            for b in &mut out.band_s {
+                *b += lag;
+            }
+            out.landing_velocity_m_s = 1.0 / inverse_speed(last_f, q, l);
+        }
+        // Ascent from the seabed.
+        let up = WeightLaw {
+            base_kg: self.ascent.base_kg + d_buoyancy,
+            ..self.ascent
+        };
+        let (qa, la) = (
+            self.ascent_drag.quadratic_n_s2_m2 * k_drag,
+            self.ascent_drag.linear_n_s_m * k_drag,
+        );
+        let mass_a = self.ascent_rigid_mass_kg + self.ascent_added_mass_kg * k_added;
+        let mut sum = 0.0;
+        let mut rises = qa > 0.0;
+        let mut bottom_f = f64::NAN;
+        for i in 0..n {
+            let f = self.g * up.at(grid.density_kg_m3[i] + d_rho, grid.depth_m[i]);
+            if f.is_nan() || f <= 0.0 {
+                rises = false;
+                break;
+            }
+            sum += grid.weight_m[i] * inverse_speed(f, qa, la);
+            bottom_f = f;
+        }
+        if rises {
+            let lag = mass_a / (qa / inverse_speed(bottom_f, qa, la)) * std::f64::consts::LN_2;
+            out.ascent_time_s = sum + lag;
+        }
+        out
+    }
+
+    fn run_chunk(&self, seed: u64, chunk: usize, out: &mut [Outcome]) {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        rng.set_stream(chunk as u64);
+        for o in out {
+            let (a, b) = normal_pair(&mut rng);
+            let (c, d) = normal_pair(&mut rng);
+            let (e, _) = normal_pair(&mut rng);
+            *o = self.evaluate([a, b, c, d, e]);
+        }
+    }
+}
+
+/// Percentiles of `values` (reordered in place); `None` if empty.
+pub fn percentiles(values: &mut [f64]) -> Option<Percentiles> {
+    let n = values.len();
+    if n == 0 {
+        return None;
+    }
+    let mut at = |p: f64| {
+        let x = p * (n - 1) as f64;
+        let k = x.floor() as usize;
+        let (_, lo, right) = values.select_nth_unstable_by(k, f64::total_cmp);
+        let lo = *lo;
+        let hi = right.iter().copied().min_by(f64::total_cmp).unwrap_or(lo);
+        lo + (x - k as f64) * (hi - lo)
+    };
+    Some(Percentiles {
+        p5: at(0.05),
+        p50: at(0.5),
+        p95: at(0.95),
+    })
+}
+
+/// Runs the Monte Carlo for `design` at `depth_m` in the mission's water.
+pub fn run(
+    mission: &Mission,
+    design: &Design,
+    depth_m: f64,
+    options: &Options,
+) -> Result<MonteCarlo, McError> {
+    let grid = DepthGrid::new(&water::column(mission), depth_m);
+    run_on(mission, design, &grid, options)
+}
+
+/// [`run`] on a depth grid built beforehand.
+pub fn run_on(
+    mission: &Mission,
+    design: &Design,
+    grid: &DepthGrid,
+    options: &Options,
+) -> Result<MonteCarlo, McError> {
+    let samples = options.samples;
+    if samples == 0 || samples > MAX_SAMPLES {
+        return Err(McError::Samples(samples));
+    }
+    let u = &mission.uncertainty;
+    let intervals = grid.depth_m.len().saturating_sub(1);
+    let mut band_nodes = [0usize; BAND_LEVELS];
+    for (k, node) in band_nodes.iter_mut().enumerate() {
+        let half = (k as f64 / (BAND_LEVELS - 1) as f64 * intervals as f64 / 2.0).round();
+        *node = (half as usize * 2).min(intervals);
+    }
+    let p = Prepared {
+        grid,
+        band_nodes,
+        g: mission.environment.gravity_m_s2,
+        descent: dive::descent_law(mission, design),
+        ascent: ascent::ascent_law(mission, design),
+        drag: lander::drag_coefficients(mission, design),
+        ascent_drag: ascent::ascent_drag(mission, design),
+        rigid_mass_kg: lander::rigid_body_mass_kg(mission, design),
+        added_mass_kg: mission.lander.added_mass_kg,
+        ascent_rigid_mass_kg: mission.lander.frame_mass_kg
+            - mission.ascent.dropped_hardware_mass_kg,
+        ascent_added_mass_kg: mission
+            .ascent
+            .added_mass_kg
+            .unwrap_or(mission.lander.added_mass_kg),
+        ballast_density_kg_m3: mission.lander.ballast_density_kg_m3,
+        sigma: [
+            u.drag_scale_rel,
+            u.added_mass_rel,
+            u.sphere_buoyancy_kg,
+            u.ballast_kg,
+            u.water_density_kg_m3,
+        ],
+        spheres_sqrt: f64::from(design.spheres).sqrt(),
+        slope: mission.subsidence.slope_mm_per_m_s,
+        intercept: mission.subsidence.intercept_mm,
+        max_time_s: mission.limits.max_descent_time_h * 3600.0,
+        max_subsidence_mm: mission.limits.max_subsidence_mm,
+    };
+    let chunks = samples.div_ceil(CHUNK);
+    let threads = if options.threads == 0 {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    } else {
+        options.threads
+    }
+    .clamp(1, chunks);
+    let seed = options.seed;
+    let chunk_len = |c: usize| CHUNK.min(samples - c * CHUNK);
+    // Workers take chunks from a shared counter; which thread runs a chunk does not matter,
+    // its stream is fixed by its index.
+    let next = AtomicUsize::new(0);
+    let worker = || {
+        let mut done = Vec::new();
+        loop {
+            let c = next.fetch_add(1, Ordering::Relaxed);
+            if c >= chunks {
+                break;
+            }
+            let mut buf = vec![Outcome::default(); chunk_len(c)];
+            p.run_chunk(seed, c, &mut buf);
+            done.push((c, buf));
+        }
+        done
+    };
+    let finished = std::thread::scope(|s| {
+        // A worker the OS refuses is simply not there: this thread does its share.
+        let handles: Vec<_> = (1..threads)
+            .filter_map(|_| std::thread::Builder::new().spawn_scoped(s, worker).ok())
+            .collect();
+        let mut all = worker();
+        for h in handles {
+            if let Ok(mut part) = h.join() {
+                all.append(&mut part);
+            }
+        }
+        all
+    });
+    let mut by_chunk: Vec<Option<Vec<Outcome>>> = vec![None; chunks];
+    for (c, buf) in finished {
+        by_chunk[c] = Some(buf);
+    }
+    let mut outcomes = Vec::with_capacity(samples);
+    for (c, slot) in by_chunk.into_iter().enumerate() {
+        let buf = slot.unwrap_or_else(|| {
+            let mut buf = vec![Outcome::default(); chunk_len(c)];
+            p.run_chunk(seed, c, &mut buf);
+            buf
+        });
+        outcomes.extend(buf);
+    }
+    Ok(summarise(&p, &outcomes, options))
+}
+
+fn summarise(p: &Prepared, outcomes: &[Outcome], options: &Options) -> MonteCarlo {
+    let n = outcomes.len();
+    let mut time = Vec::with_capacity(n);
+    let mut speed = Vec::with_capacity(n);
+    let mut sub = Vec::with_capacity(n);
+    let mut up = Vec::with_capacity(n);
+    let (mut f_sinks, mut f_time, mut f_sub, mut f_rise) = (0usize, 0usize, 0usize, 0usize);
+    for o in outcomes {
+        if !o.sinks {
+            f_sinks += 1;
+        }
+        if o.descent_time_s.is_finite() {
+            time.push(o.descent_time_s / 3600.0);
+            speed.push(o.landing_velocity_m_s);
+            let d = p.slope * o.landing_velocity_m_s + p.intercept;
+            sub.push(d);
+            if o.descent_time_s > p.max_time_s {
+                f_time += 1;
+            }
+            if d > p.max_subsidence_mm {
+                f_sub += 1;
+            }
+        } else {
+            f_time += 1;
+            f_sub += 1;
+        }
+        if o.ascent_time_s.is_finite() {
+            up.push(o.ascent_time_s / 3600.0);
+        } else {
+            f_rise += 1;
+        }
+    }
+    let landed = time.len();
+    let mut band = Vec::with_capacity(BAND_LEVELS);
+    if landed > 0 {
+        let mut column = Vec::with_capacity(landed);
+        for (k, &node) in p.band_nodes.iter().enumerate() {
+            column.clear();
+            column.extend(
+                outcomes
+                    .iter()
+                    .filter(|o| o.descent_time_s.is_finite())
+                    .map(|o| o.band_s[k]),
+            );
+            if let Some(t) = percentiles(&mut column) {
+                band.push(BandPoint {
+                    depth_m: p.grid.depth_m[node],
+                    time_s: t,
+                });
+            }
+        }
+    }
+    let frac = |k: usize| k as f64 / n as f64;
+    MonteCarlo {
+        samples: n,
+        seed: options.seed,
+        landed,
+        descent_time_h: percentiles(&mut time),
+        landing_velocity_m_s: percentiles(&mut speed),
+        subsidence_mm: percentiles(&mut sub),
+        ascent_time_h: percentiles(&mut up),
+        failure_probability: FailureProbability {
+            sinks: frac(f_sinks),
+            descent_time: frac(f_time),
+            subsidence: frac(f_sub),
+            rises: frac(f_rise),
+        },
+        band,
+    }
+}
