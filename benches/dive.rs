@@ -5,7 +5,7 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use lander::physics::{dive, water};
-use lander::{mission, montecarlo, plan};
+use lander::{mission, montecarlo, plan, report};
 
 const SEAWATER: &str = include_str!("../missions/western-pacific-2021-seawater.toml");
 
@@ -31,6 +31,13 @@ fn bench(c: &mut Criterion) {
     }
     c.bench_function("dive plan (descent, ascent, drift), sea water", |b| {
         b.iter(|| plan::plan(black_box(&m), black_box(&design), depth, Some(2.0)))
+    });
+    c.bench_function("pre-dive sheet without Monte Carlo (prepare + HTML)", |b| {
+        b.iter(|| {
+            let sheet = report::prepare(&m, "seawater.toml", &design, depth, None, None)
+                .expect("no Monte Carlo, no error");
+            report::render(&sheet, report::SheetFormat::Html)
+        })
     });
     c.bench_function("TEOS-10 density table, 0-5500 m every 10 m", |b| {
         b.iter(|| water::build_table(black_box(&m.water)))

@@ -10,4 +10,5 @@ pub mod montecarlo;
 pub mod optimize;
 pub mod physics;
 pub mod plan;
+pub mod report;
 pub mod sweep;

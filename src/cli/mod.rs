@@ -3,6 +3,7 @@
 pub mod args;
 pub mod check;
 pub mod output;
+pub mod report;
 pub mod simulate;
 pub mod sweep;
 
@@ -53,6 +54,9 @@ pub enum Command {
     Check(check::CheckArgs),
     /// Map descent time and subsidence over two design variables (paper Figures 5 and 6).
     Sweep(sweep::SweepArgs),
+    /// Write the pre-dive sheet: predictions with uncertainty, checks, ascent, drift, the
+    /// descent plot and the deck crew's checklist (HTML or Markdown).
+    Report(report::ReportArgs),
 }
 
 /// Runs the parsed command line and returns the process exit code.
@@ -61,6 +65,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
         Some(Command::Simulate(a)) => simulate::run(&a),
         Some(Command::Check(a)) => check::run(&a),
         Some(Command::Sweep(a)) => sweep::run(&a),
+        Some(Command::Report(a)) => report::run(&a),
         None => simulate::run(&simulate::SimulateArgs::default_mission()),
     }
 }

@@ -1,0 +1,117 @@
+//! `lander report`: the pre-dive sheet for the deck crew, as one printable HTML (or Markdown)
+//! file.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Args, ValueEnum};
+
+use super::args::DesignArgs;
+use super::{CliError, EXIT_OK, print};
+use crate::fsutil::write_atomic;
+use crate::montecarlo;
+use crate::report::{self, SheetFormat};
+
+/// Format of the sheet.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
+pub enum PageFormat {
+    /// A self-contained, printable HTML page.
+    #[default]
+    Html,
+    /// Markdown with the plot as inline SVG.
+    Md,
+}
+
+/// Arguments of `report`.
+#[derive(Debug, Clone, Args)]
+pub struct ReportArgs {
+    /// Mission and design.
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// Write the sheet to this file (written whole or not at all). Omitted: standard output.
+    #[arg(long, value_name = "FILE.html")]
+    pub out: Option<PathBuf>,
+    /// Page format.
+    #[arg(long, value_enum, default_value_t = PageFormat::Html)]
+    pub format: PageFormat,
+    /// Hours on the seabed before release (0-1000). Default: the mission's plan, if any.
+    #[arg(long, value_name = "H", allow_negative_numbers = true)]
+    pub release_after: Option<f64>,
+    /// Monte Carlo samples for the uncertainty columns (1-10000000). Default: 10000 when the
+    /// mission declares an [uncertainty] table, none otherwise.
+    #[arg(long, value_name = "N")]
+    pub monte_carlo: Option<usize>,
+    /// Seed of the Monte Carlo.
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    pub seed: u64,
+}
+
+/// Default number of Monte Carlo samples on the sheet.
+const DEFAULT_SAMPLES: usize = 10_000;
+
+/// Runs `report`.
+pub fn run(args: &ReportArgs) -> Result<ExitCode, CliError> {
+    if let Some(h) = args.release_after {
+        crate::mission::dive::release_after("--release-after", h)
+            .map_err(|e| CliError::Usage(e.to_string()))?;
+    }
+    if let Some(n) = args.monte_carlo
+        && !(1..=montecarlo::MAX_SAMPLES).contains(&n)
+    {
+        return Err(CliError::Usage(format!(
+            "--monte-carlo = {n}: must be a whole number of samples from 1 to {}",
+            montecarlo::MAX_SAMPLES
+        )));
+    }
+    // Refuse an impossible output path before any work.
+    if let Some(path) = &args.out {
+        let dir = match path.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        if !dir.is_dir() {
+            return Err(CliError::Output(format!(
+                "--out {}: folder {} does not exist",
+                path.display(),
+                dir.display()
+            )));
+        }
+        if path.is_dir() {
+            return Err(CliError::Output(format!(
+                "--out {}: is a folder, give a file name",
+                path.display()
+            )));
+        }
+    }
+    let r = args.design.resolve()?;
+    let samples = args
+        .monte_carlo
+        .or_else(|| (!r.mission.uncertainty.is_zero()).then_some(DEFAULT_SAMPLES));
+    let options = samples.map(|samples| montecarlo::Options {
+        samples,
+        seed: args.seed,
+        threads: 0,
+    });
+    let sheet = report::prepare(
+        &r.mission,
+        &r.source.display_name(),
+        &r.design,
+        r.depth_m,
+        args.release_after,
+        options.as_ref(),
+    )
+    .map_err(|e| CliError::Usage(format!("--monte-carlo: {e}")))?;
+    let format = match args.format {
+        PageFormat::Html => SheetFormat::Html,
+        PageFormat::Md => SheetFormat::Markdown,
+    };
+    let page = report::render(&sheet, format);
+    match &args.out {
+        Some(path) => {
+            write_atomic(path, page.as_bytes()).map_err(CliError::Output)?;
+            print(&format!("wrote {}\n", path.display()));
+        }
+        None => print(&page),
+    }
+    Ok(ExitCode::from(EXIT_OK))
+}
