@@ -1,5 +1,5 @@
 //! Whole-dive speed: the Monte Carlo (10 000 samples must take under 50 ms), the per-keystroke
-//! dive plan the TUI calls, and the one-off TEOS-10 density table.
+//! dive plan and descent the TUI calls, the sheet, and the one-off TEOS-10 density table.
 
 use std::hint::black_box;
 
@@ -32,6 +32,10 @@ fn bench(c: &mut Criterion) {
     c.bench_function("dive plan (descent, ascent, drift), sea water", |b| {
         b.iter(|| plan::plan(black_box(&m), black_box(&design), depth, Some(2.0)))
     });
+    c.bench_function(
+        "descent to 5133 m through the TEOS-10 column, adaptive, 300 samples",
+        |b| b.iter(|| lander::physics::simulate(black_box(&m), black_box(&design), depth, 30.0)),
+    );
     c.bench_function("pre-dive sheet without Monte Carlo (prepare + HTML)", |b| {
         b.iter(|| {
             let sheet = report::prepare(&m, "seawater.toml", &design, depth, None, None)

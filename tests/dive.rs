@@ -78,14 +78,14 @@ fn seawater_descent_simulation_agrees_with_the_column_integral() {
 #[test]
 fn adaptive_and_reference_integrators_agree_in_a_water_column() {
     let sea = seawater();
-    let depth = 800.0;
+    let depth = 5133.0;
     let a = physics::simulate(&sea, &sea.design, depth, 10.0);
     let r = physics::simulate_reference(&sea, &sea.design, depth, 10.0);
     let (ta, tr) = (
         a.outcome.landing_time_s().expect("lands"),
         r.outcome.landing_time_s().expect("lands"),
     );
-    assert!((ta - tr).abs() < 1e-3, "{ta} vs {tr}");
+    assert!((ta - tr).abs() < 1e-5, "{ta} vs {tr}");
 }
 
 #[test]

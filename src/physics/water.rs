@@ -27,6 +27,32 @@ pub struct DensityTable {
     pub spec: WaterSpec,
     /// In-situ density at depth `i·TABLE_STEP_M`, kg/m³.
     pub density_kg_m3: Vec<f64>,
+    /// Second derivative of the natural cubic spline through the nodes, per node step squared
+    /// (kg/m³ per step²): the column is C2 in depth, so the adaptive integrator keeps long steps.
+    pub curvature: Vec<f64>,
+}
+
+/// Second derivatives of the natural cubic spline through equally spaced `values` (unit
+/// spacing), by the Thomas algorithm.
+fn spline_curvature(values: &[f64]) -> Vec<f64> {
+    let n = values.len();
+    let mut m = vec![0.0; n];
+    if n < 3 {
+        return m;
+    }
+    // Interior equations: m[i-1] + 4 m[i] + m[i+1] = 6 (y[i+1] - 2 y[i] + y[i-1]); m[0] = m[n-1] = 0.
+    let mut c = vec![0.0; n];
+    let mut d = vec![0.0; n];
+    for i in 1..n - 1 {
+        let rhs = 6.0 * (values[i + 1] - 2.0 * values[i] + values[i - 1]);
+        let denom = 4.0 - c[i - 1];
+        c[i] = 1.0 / denom;
+        d[i] = (rhs - d[i - 1]) / denom;
+    }
+    for i in (1..n - 1).rev() {
+        m[i] = d[i] - c[i] * m[i + 1];
+    }
+    m
 }
 
 /// The water column a descent runs through.
@@ -126,12 +152,14 @@ pub fn build_table(spec: &WaterSpec) -> Result<DensityTable, DensityError> {
     }
     Ok(DensityTable {
         spec: spec.clone(),
+        curvature: spline_curvature(&density),
         density_kg_m3: density,
     })
 }
 
 impl WaterColumn {
-    /// In-situ density at `depth_m`, kg/m³ (linear between table nodes; O(1)).
+    /// In-situ density at `depth_m`, kg/m³ (natural cubic spline through the table nodes, exact
+    /// at the nodes; O(1)).
     #[inline]
     pub fn density_kg_m3(&self, depth_m: f64) -> f64 {
         match self {
@@ -144,7 +172,9 @@ impl WaterColumn {
                     return d.last().copied().unwrap_or(f64::NAN);
                 }
                 let u = x - i as f64;
-                d[i] + u * (d[i + 1] - d[i])
+                let (m0, m1) = (t.curvature[i], t.curvature[i + 1]);
+                let v = 1.0 - u;
+                v * d[i] + u * d[i + 1] + ((v * v * v - v) * m0 + (u * u * u - u) * m1) / 6.0
             }
         }
     }
@@ -213,6 +243,7 @@ pub fn column(mission: &Mission) -> WaterColumn {
                 build_table(&mission.water).unwrap_or_else(|_| DensityTable {
                     spec: mission.water.clone(),
                     density_kg_m3: vec![f64::NAN],
+                    curvature: vec![0.0],
                 }),
             );
             let _ = mission.water_cache.0.set(Arc::clone(&table));
@@ -263,8 +294,11 @@ mod tests {
         // Surface sea water at 28 °C and 35 g/kg is about 1022 kg/m³; 1 km down about 1032.
         assert!((c.density_kg_m3(0.0) - 1022.0).abs() < 1.0);
         assert!((c.density_kg_m3(1000.0) - 1032.0).abs() < 1.5);
+        // Between nodes the curve stays within the neighbouring nodes' values (smooth column).
         let mid = c.density_kg_m3(505.0);
-        assert!((mid - 0.5 * (c.density_kg_m3(500.0) + c.density_kg_m3(510.0))).abs() < 1e-9);
+        let (a, b) = (c.density_kg_m3(500.0), c.density_kg_m3(510.0));
+        assert!(mid > a && mid < b, "{a} {mid} {b}");
+        assert!((mid - 0.5 * (a + b)).abs() < 1e-3);
         assert_eq!(c.density_kg_m3(5000.0), c.density_kg_m3(1000.0));
     }
 
