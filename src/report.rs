@@ -543,7 +543,7 @@ fn html(s: &Sheet) -> String {
         h,
         "<li>{}</li>",
         e(&format!(
-            "After release: lift {:.1} kg, ascent {} , {} to the surface.",
+            "After release: lift {:.1} kg, ascent {}, {} to the surface.",
             a.lift_at_seabed_kg,
             num(a.velocity_m_s, 3, "m/s"),
             num(a.time_h, 2, "h")

@@ -314,10 +314,25 @@ pub fn text(r: &Report) -> String {
                 r.drag_quadratic_n_s2_m2, r.drag_linear_n_s_m
             ),
         ),
-        ("Terminal velocity", opt(r.terminal_velocity_m_s, 3, "m/s")),
+        (
+            if varying {
+                "Terminal velocity, seabed"
+            } else {
+                "Terminal velocity"
+            },
+            opt(r.terminal_velocity_m_s, 3, "m/s"),
+        ),
         (
             "Descent time (steady)",
-            format!("{}  (Eq. 11)", opt(r.descent_time_h, 2, "h")),
+            format!(
+                "{}  ({})",
+                opt(r.descent_time_h, 2, "h"),
+                if varying {
+                    "Eq. 11 over the column"
+                } else {
+                    "Eq. 11"
+                }
+            ),
         ),
         (
             "Descent time (from rest)",

@@ -38,7 +38,7 @@ pub struct ReportArgs {
     #[arg(long, value_name = "H", allow_negative_numbers = true)]
     pub release_after: Option<f64>,
     /// Monte Carlo samples for the uncertainty columns (1-10000000). Default: 10000 when the
-    /// mission declares an [uncertainty] table, none otherwise.
+    /// mission declares an `[uncertainty]` table, none otherwise.
     #[arg(long, value_name = "N")]
     pub monte_carlo: Option<usize>,
     /// Seed of the Monte Carlo.

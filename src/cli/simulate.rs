@@ -34,7 +34,7 @@ pub struct SimulateArgs {
     /// `ascent.release_after_h`, if any. Gives the surfacing time after the drop.
     #[arg(long, value_name = "H", allow_negative_numbers = true)]
     pub release_after: Option<f64>,
-    /// Run a Monte Carlo of N samples (1-10000000) over the mission's [uncertainty] table:
+    /// Run a Monte Carlo of N samples (1-10000000) over the mission's `[uncertainty]` table:
     /// percentiles of descent time, landing velocity, subsidence and ascent time, and the
     /// probability that each check fails.
     #[arg(long, value_name = "N")]

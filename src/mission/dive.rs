@@ -1,10 +1,16 @@
 //! The optional mission tables for the whole dive (issue 6): the water column, how buoyancy
 //! changes with it, the ascent after release, the current and the declared uncertainties.
 //!
+//! Also their validation: every value is checked with its key and allowed range.
+//!
 //! Every table and every key is optional (`#[serde(default)]`): a mission without them is the
 //! paper's model (fresh water of `environment.water_density_kg_m3`, buoyancies constant).
 
 use serde::{Deserialize, Serialize};
+
+use super::error::FieldError;
+use super::schema::Mission;
+use super::validate::{err, fmt_value, range};
 
 /// Which water model the descent uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -138,10 +144,6 @@ impl UncertaintySpec {
         *self == UncertaintySpec::default()
     }
 }
-
-use super::error::FieldError;
-use super::schema::Mission;
-use super::validate::{err, fmt_value, range};
 
 /// TEOS-10's range for Absolute (or Practical) Salinity, g/kg: the 75-term density polynomial's
 /// published check range.

@@ -16,7 +16,9 @@ pub use schema::{Design, Mission};
 impl Mission {
     /// A 64-bit FNV-1a fingerprint of every model parameter that changes a prediction or the
     /// optimisation (everything but the name, the site's name, the design and the optimiser's
-    /// settings), as 16 hex digits. Files derived from a mission carry it as provenance.
+    /// settings), as 16 hex digits. Files derived from a mission carry it as provenance. The
+    /// optional `[water]`, `[buoyancy]`, `[ascent]` and `[current]` tables count only when
+    /// present, so a paper mission keeps its fingerprint; `[uncertainty]` never counts.
     pub fn model_fingerprint(&self) -> String {
         let mut model = serde_json::json!({
             "lander": self.lander,

@@ -91,13 +91,15 @@ impl std::fmt::Display for Warning {
 /// Steady-state figures of a design, computed without allocation (the optimiser's inner loop).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Steady {
-    /// Net weight in water, kg (positive sinks).
+    /// Net weight in water, kg (positive sinks): with a water profile or depth-dependent
+    /// buoyancy, the least over the descent (see [`super::dive`]).
     pub net_weight_kg: f64,
     /// Net downward force, N.
     pub net_force_n: f64,
     /// Drag coefficients.
     pub drag: DragCoefficients,
-    /// Terminal velocity, m/s (Appendix B), `None` if it does not sink.
+    /// Terminal velocity, m/s (Appendix B), `None` if it does not sink; at the seabed with a
+    /// water profile.
     pub terminal_velocity_m_s: Option<f64>,
     /// Steady descent time, h (Eq. 11).
     pub descent_time_h: Option<f64>,
