@@ -245,3 +245,34 @@ fn readme_monte_carlo_block_matches_the_command() {
     let block = lines[i..i + 6].join("\n");
     assert!(readme.contains(&block), "README lacks\n{block}");
 }
+
+mod props {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(32))]
+        /// Without uncertainty the Monte Carlo's evaluation is the dive plan's, for any design
+        /// of the search space in sea water.
+        #[test]
+        fn nominal_sample_is_the_plan(spheres in 4u32..=6, ballast in 370.0f64..580.0, plate in 0.8f64..1.2) {
+            let mut m = seawater();
+            m.uncertainty = Default::default();
+            let d = lander::mission::Design { spheres, ballast_kg: ballast, plate_area_m2: plate };
+            let p = lander::plan::plan(&m, &d, 5133.0, None);
+            let mc = montecarlo::run(&m, &d, 5133.0, &opts(2, 9, 1)).expect("runs");
+            match (p.landing_time_h(), mc.descent_time_h) {
+                (Some(t), Some(q)) => {
+                    prop_assert!((t - q.p50).abs() <= 1e-9 * t);
+                    let v = p.descent.expect("lands").end_velocity_m_s;
+                    prop_assert!((v - mc.landing_velocity_m_s.expect("lands").p50).abs() <= 1e-9 * v);
+                    prop_assert_eq!(mc.failure_probability.sinks, 0.0);
+                }
+                (None, None) => prop_assert_eq!(mc.failure_probability.sinks, 1.0),
+                (a, b) => prop_assert!(false, "plan {:?} vs Monte Carlo {:?}", a, b),
+            }
+            let ta = p.ascent.time_h.expect("rises");
+            prop_assert!((ta - mc.ascent_time_h.expect("rises").p50).abs() <= 1e-9 * ta);
+        }
+    }
+}

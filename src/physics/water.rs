@@ -7,17 +7,17 @@
 //! converted to TEOS-10's Absolute Salinity and Conservative Temperature if they are given as
 //! practical salinity or potential temperature, the sea pressure is `gsw::p_from_z(−z, latitude)`
 //! and the density `gsw::rho(S_A, Θ, p)` (75-term polynomial; its published check range is
-//! 0–42 g/kg, −2–40 °C, 0–8000 dbar; deeper it is extrapolated smoothly). Below the table the
-//! deepest density holds.
+//! 0–42 g/kg, −2–40 °C, 0–8000 dbar; deeper it is extrapolated smoothly). Between nodes a
+//! natural cubic spline interpolates; below the table the deepest density holds.
 
 use std::sync::{Arc, OnceLock};
 
 use crate::mission::Mission;
 use crate::mission::dive::{SalinityScale, TemperatureScale, WaterModel, WaterSpec};
 
-/// Spacing of the density table, m. Density changes by about 0.045 kg/m³ per 10 m of depth
-/// from compression, so linear interpolation between nodes is exact to ~1e-5 kg/m³ in the deep
-/// water and to the profile's own resolution in the thermocline.
+/// Spacing of the density table, m. In-situ density changes by about 0.045 kg/m³ per 10 m
+/// from compression; a natural cubic spline through the nodes reproduces it to far better than
+/// the profile's own accuracy and keeps the force smooth (C2) for the adaptive integrator.
 pub const TABLE_STEP_M: f64 = 10.0;
 
 /// A TEOS-10 density table: the profile it was built from and the density at each node.
@@ -300,6 +300,30 @@ mod tests {
         assert!(mid > a && mid < b, "{a} {mid} {b}");
         assert!((mid - 0.5 * (a + b)).abs() < 1e-3);
         assert_eq!(c.density_kg_m3(5000.0), c.density_kg_m3(1000.0));
+    }
+
+    #[test]
+    fn spline_passes_through_the_nodes_and_keeps_straight_lines_straight() {
+        assert!(
+            spline_curvature(&[1.0, 2.0, 3.0, 4.0])
+                .iter()
+                .all(|m| m.abs() < 1e-12)
+        );
+        let values = [1020.0, 1021.5, 1025.0, 1026.0, 1026.4, 1026.6];
+        let t = DensityTable {
+            spec: spec(),
+            curvature: spline_curvature(&values),
+            density_kg_m3: values.to_vec(),
+        };
+        let c = WaterColumn::Table(Arc::new(t));
+        for (i, v) in values.iter().enumerate() {
+            assert!((c.density_kg_m3(i as f64 * TABLE_STEP_M) - v).abs() < 1e-12);
+        }
+        // Continuous first derivative across a node.
+        let slope = |a: f64, b: f64| (c.density_kg_m3(b) - c.density_kg_m3(a)) / (b - a);
+        let (left, right) = (slope(19.999, 20.0), slope(20.0, 20.001));
+        // (Linear interpolation would jump from 0.35 to 0.10 kg/m³ per m here.)
+        assert!((left - right).abs() < 1e-3, "{left} vs {right}");
     }
 
     #[test]
