@@ -164,7 +164,10 @@ fn predictions(s: &Sheet) -> Vec<Row> {
         ),
         (
             "Descent time from rest".into(),
-            num(landed, 2, "h"),
+            match landed {
+                Some(t) => format!("{t:.2} h"),
+                None => s.descent.outcome.describe(),
+            },
             band(mc.and_then(|m| m.descent_time_h), 2),
         ),
         (
