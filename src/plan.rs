@@ -2,6 +2,19 @@
 //! release (and, when the mission has one, the drift in the current). Pure and cheap (a few
 //! microseconds: no ODE, the quasi-steady passages of [`crate::physics::dive`]), so the TUI can
 //! call [`plan`] on every keystroke; the CLI and the pre-dive sheet use the same figures.
+//!
+//! What a front end (the TUI) calls for the whole dive, with costs measured by
+//! `cargo bench --bench dive` on the sea-water mission:
+//! - [`plan`] → [`DivePlan`]: steady figures over the column, quasi-steady landing, ascent,
+//!   surfacing time and drift (east/north offsets for a plan view): ~8 µs.
+//! - [`crate::physics::simulate`]: the descent curve (~0.1 ms in the paper's water, ~0.3 ms
+//!   through the TEOS-10 column).
+//! - [`crate::montecarlo::run`] → percentiles, failure probability per check and an
+//!   arrival-time band every 5 % of the depth (`band`, for a band around the curve): ~13 ms for
+//!   10 000 samples on two cores, so a few hundred or a thousand samples per keystroke.
+//! - [`crate::report::prepare`] + [`crate::report::render`] → the pre-dive sheet as a
+//!   `String` (write it with [`crate::fsutil::write_atomic`]): ~0.6 ms plus the Monte Carlo.
+//! - [`crate::mission::dive::covers_depth`] checks an edited depth against the profiles.
 
 use crate::mission::{Design, Mission};
 use crate::physics::ascent::{self, Ascent};
