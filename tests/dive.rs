@@ -346,3 +346,23 @@ fn readme_drift_lines_match_the_command() {
     let block = format!("```\n{}\n{}\n```", lines[i], lines[i + 1]);
     assert!(readme.contains(&block), "README lacks {block}");
 }
+
+#[test]
+fn check_judges_the_sea_water_design_by_its_column() {
+    let (code, out, _) = common::run(&["check", "missions/western-pacific-2021-seawater.toml"]);
+    // 4.17 h through sea water: the time check fails (exit 1); the least net weight is +7.6 kg.
+    assert_eq!(code, 1, "{out}");
+    assert!(out.contains("✗ FAIL  descent time"), "{out}");
+    assert!(out.contains("7.6 kg > 0.0 kg"), "{out}");
+    let (code, _, _) = common::run(&[
+        "check",
+        "missions/western-pacific-2021-seawater.toml",
+        "--spheres",
+        "4",
+        "--ballast",
+        "510",
+        "--plate",
+        "0.83",
+    ]);
+    assert_eq!(code, 0);
+}
