@@ -7,6 +7,7 @@ pub mod compare;
 pub mod fit;
 pub mod optimize;
 pub mod output;
+pub mod report;
 pub mod simulate;
 pub mod sweep;
 pub mod tui;
@@ -75,6 +76,9 @@ pub enum Command {
     /// Compute the Pareto set of descent time against subsidence (NSGA-II) and measure it
     /// against the exact front; exit 1 if no design is feasible, 2 on bad input.
     Optimize(optimize::OptimizeArgs),
+    /// Write the pre-dive sheet: predictions with uncertainty, checks, ascent, drift, the
+    /// descent plot and the deck crew's checklist (HTML or Markdown).
+    Report(report::ReportArgs),
 }
 
 /// Runs the parsed command line and returns the process exit code.
@@ -90,6 +94,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
         Some(Command::FitPlate(a)) => fit::run_plate(&a),
         Some(Command::FitAddedMass(a)) => fit::run_added_mass(&a),
         Some(Command::Optimize(a)) => optimize::run(&a),
+        Some(Command::Report(a)) => report::run(&a),
         None => tui::run_default(),
     }
 }

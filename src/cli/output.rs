@@ -79,23 +79,84 @@ pub struct Report {
     pub warnings: Vec<String>,
     /// Integrator used for the simulated figures.
     pub integrator: &'static str,
+    /// The water model: `constant 1000 kg/m³` or `TEOS-10 profile`.
+    pub water_model: String,
+    /// Water density at the surface, kg/m³.
+    pub surface_density_kg_m3: f64,
+    /// Water density at the seabed, kg/m³.
+    pub seabed_density_kg_m3: f64,
+    /// Net weight in water at the surface, kg (`net_weight_kg` is the least on the way down).
+    pub surface_net_weight_kg: f64,
+    /// Depth of the least net weight, m (the sinks check is taken there).
+    pub min_net_weight_depth_m: f64,
+    /// Net lift after release at the seabed, kg (spheres and frame less dropped hardware).
+    pub ascent_lift_kg: f64,
+    /// Terminal ascent velocity leaving the seabed, m/s; null if it does not rise.
+    pub ascent_velocity_m_s: Option<f64>,
+    /// Time from release to the surface, h; null if it does not rise.
+    pub ascent_time_h: Option<f64>,
+    /// Planned time on the seabed before release, h; null if none is planned.
+    pub release_after_h: Option<f64>,
+    /// Time from the drop to the surfacing, h (simulated landing + bottom time + ascent); null
+    /// without a planned release.
+    pub surfacing_time_h: Option<f64>,
+    /// Distance of the landing point from the drop point, m; null without a current profile.
+    pub landing_offset_m: Option<f64>,
+    /// Bearing of the landing point from the drop point, degrees clockwise from north.
+    pub landing_bearing_deg: Option<f64>,
+    /// Distance of the surfacing point from the landing point, m.
+    pub surfacing_offset_m: Option<f64>,
+    /// Bearing of the surfacing point from the landing point, degrees clockwise from north.
+    pub surfacing_bearing_deg: Option<f64>,
+    /// Distance of the surfacing point from the drop point, m.
+    pub surfacing_from_drop_m: Option<f64>,
+    /// Bearing of the surfacing point from the drop point, degrees clockwise from north.
+    pub surfacing_from_drop_bearing_deg: Option<f64>,
+    /// The Monte Carlo over the declared uncertainties, when asked for (`--monte-carlo N`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub monte_carlo: Option<crate::montecarlo::MonteCarlo>,
 }
 
 /// Assesses and simulates the resolved design.
 pub fn build(r: &Resolved, reference: bool, sample_interval_s: f64) -> (Report, Descent) {
+    build_with(r, reference, sample_interval_s, None)
+}
+
+/// [`build`] with a planned time on the seabed before release, h (`None`: the mission's).
+pub fn build_with(
+    r: &Resolved,
+    reference: bool,
+    sample_interval_s: f64,
+    release_after_h: Option<f64>,
+) -> (Report, Descent) {
     let a = physics::assess(&r.mission, &r.design, r.depth_m);
     let descent = if reference {
         physics::simulate_reference(&r.mission, &r.design, r.depth_m, sample_interval_s)
     } else {
         physics::simulate(&r.mission, &r.design, r.depth_m, sample_interval_s)
     };
-    (report(r, &a, &descent, reference), descent)
+    let plan = crate::plan::plan(&r.mission, &r.design, r.depth_m, release_after_h);
+    (report(r, &a, &descent, &plan, reference), descent)
 }
 
-fn report(r: &Resolved, a: &Assessment, d: &Descent, reference: bool) -> Report {
+fn report(
+    r: &Resolved,
+    a: &Assessment,
+    d: &Descent,
+    plan: &crate::plan::DivePlan,
+    reference: bool,
+) -> Report {
+    let water = &plan.steady;
+    let landing_h = d.outcome.landing_time_s().map(|t| t / 3600.0);
     let mut warnings: Vec<String> = a.warnings.iter().map(ToString::to_string).collect();
     if !matches!(d.outcome, Outcome::Landed { .. }) {
         warnings.push(format!("simulated descent: {}", d.outcome.describe()));
+    }
+    if !plan.ascent.rises() {
+        warnings.push(format!(
+            "does not rise after release: least lift {:.1} kg at {:.0} m",
+            plan.ascent.min_lift_kg, plan.ascent.min_lift_depth_m
+        ));
     }
     Report {
         mission: r.mission.name.clone(),
@@ -122,6 +183,32 @@ fn report(r: &Resolved, a: &Assessment, d: &Descent, reference: bool) -> Report 
         } else {
             "dormand-prince-5(4)"
         },
+        water_model: physics::water::column(&r.mission).describe(),
+        surface_density_kg_m3: water.surface_density_kg_m3,
+        seabed_density_kg_m3: water.seabed_density_kg_m3,
+        surface_net_weight_kg: water.surface_net_weight_kg,
+        min_net_weight_depth_m: water.min_net_weight_depth_m,
+        ascent_lift_kg: plan.ascent.lift_at_seabed_kg,
+        ascent_velocity_m_s: plan.ascent.velocity_m_s,
+        ascent_time_h: plan.ascent.time_h,
+        release_after_h: plan.release_after_h,
+        surfacing_time_h: landing_h.and_then(|t| plan.surfacing_time_h(Some(t))),
+        landing_offset_m: plan.drift.map(|d| d.landing.distance_m()),
+        landing_bearing_deg: plan.drift.map(|d| d.landing.bearing_deg()),
+        surfacing_offset_m: plan.drift.and_then(|d| d.surfacing).map(|o| o.distance_m()),
+        surfacing_bearing_deg: plan
+            .drift
+            .and_then(|d| d.surfacing)
+            .map(|o| o.bearing_deg()),
+        surfacing_from_drop_m: plan
+            .drift
+            .and_then(|d| d.surfacing_from_drop())
+            .map(|o| o.distance_m()),
+        surfacing_from_drop_bearing_deg: plan
+            .drift
+            .and_then(|d| d.surfacing_from_drop())
+            .map(|o| o.bearing_deg()),
+        monte_carlo: None,
     }
 }
 
@@ -191,11 +278,35 @@ pub fn text(r: &Report) -> String {
         r.spheres, r.ballast_kg, r.plate_area_m2
     ));
     line(String::new());
-    let rows = [
-        (
+    let varying = r.surface_density_kg_m3 != r.seabed_density_kg_m3
+        || r.surface_net_weight_kg != r.net_weight_kg;
+    let mut rows = Vec::new();
+    if varying {
+        rows.push((
+            "Water",
+            format!(
+                "{}, {:.2} kg/m³ at the surface, {:.2} at the seabed",
+                r.water_model, r.surface_density_kg_m3, r.seabed_density_kg_m3
+            ),
+        ));
+        rows.push((
+            "Net weight at the surface",
+            format!("{:.2} kg", r.surface_net_weight_kg),
+        ));
+        rows.push((
+            "Least net weight",
+            format!(
+                "{:.2} kg ({:.1} N down) at {:.0} m",
+                r.net_weight_kg, r.net_force_n, r.min_net_weight_depth_m
+            ),
+        ));
+    } else {
+        rows.push((
             "Net weight in water",
             format!("{:.2} kg ({:.1} N down)", r.net_weight_kg, r.net_force_n),
-        ),
+        ));
+    }
+    rows.extend([
         (
             "Drag",
             format!(
@@ -203,10 +314,25 @@ pub fn text(r: &Report) -> String {
                 r.drag_quadratic_n_s2_m2, r.drag_linear_n_s_m
             ),
         ),
-        ("Terminal velocity", opt(r.terminal_velocity_m_s, 3, "m/s")),
+        (
+            if varying {
+                "Terminal velocity, seabed"
+            } else {
+                "Terminal velocity"
+            },
+            opt(r.terminal_velocity_m_s, 3, "m/s"),
+        ),
         (
             "Descent time (steady)",
-            format!("{}  (Eq. 11)", opt(r.descent_time_h, 2, "h")),
+            format!(
+                "{}  ({})",
+                opt(r.descent_time_h, 2, "h"),
+                if varying {
+                    "Eq. 11 over the column"
+                } else {
+                    "Eq. 11"
+                }
+            ),
         ),
         (
             "Descent time (from rest)",
@@ -221,7 +347,48 @@ pub fn text(r: &Report) -> String {
             "Subsidence",
             format!("{}  (Eq. 12)", opt(r.subsidence_mm, 1, "mm")),
         ),
-    ];
+        (
+            "Ascent after release",
+            match (r.ascent_velocity_m_s, r.ascent_time_h) {
+                (Some(v), Some(t)) => format!(
+                    "{v:.3} m/s, {t:.2} h to the surface (lift {:.1} kg)",
+                    r.ascent_lift_kg
+                ),
+                _ => format!(
+                    "does not rise: lift {:.1} kg after release",
+                    r.ascent_lift_kg
+                ),
+            },
+        ),
+    ]);
+    if let Some(h) = r.release_after_h {
+        rows.push((
+            "Surfaces",
+            match r.surfacing_time_h {
+                Some(t) => format!("{t:.2} h after the drop ({h:.2} h on the seabed)"),
+                None => "—".to_string(),
+            },
+        ));
+    }
+    if let (Some(d), Some(b)) = (r.landing_offset_m, r.landing_bearing_deg) {
+        rows.push((
+            "Drift",
+            format!("lands {d:.0} m from the drop, bearing {b:03.0}°"),
+        ));
+        if let (Some(d), Some(b), Some(dd), Some(bd)) = (
+            r.surfacing_offset_m,
+            r.surfacing_bearing_deg,
+            r.surfacing_from_drop_m,
+            r.surfacing_from_drop_bearing_deg,
+        ) {
+            rows.push((
+                "",
+                format!(
+                    "surfaces {d:.0} m from the landing, bearing {b:03.0}° ({dd:.0} m, {bd:03.0}° from the drop)"
+                ),
+            ));
+        }
+    }
     for (label, value) in rows {
         line(format!("{label:<26}{value}"));
     }
@@ -231,10 +398,45 @@ pub fn text(r: &Report) -> String {
         line(format!("  {l}"));
     }
     line(summary_line(&r.checks));
+    if let Some(mc) = &r.monte_carlo {
+        for l in monte_carlo_lines(mc) {
+            line(l);
+        }
+    }
     for w in &r.warnings {
         line(format!("warning: {w}"));
     }
     out
+}
+
+/// The Monte Carlo block of the text summary.
+pub fn monte_carlo_lines(mc: &crate::montecarlo::MonteCarlo) -> Vec<String> {
+    let p = |x: Option<crate::montecarlo::Percentiles>, decimals: usize, unit: &str| match x {
+        Some(q) => format!(
+            "{:.decimals$} / {:.decimals$} / {:.decimals$} {unit}",
+            q.p5, q.p50, q.p95
+        ),
+        None => "—".to_string(),
+    };
+    let f = &mc.failure_probability;
+    vec![
+        String::new(),
+        format!(
+            "Monte Carlo               {} samples, seed {}, {} land (p5 / p50 / p95)",
+            mc.samples, mc.seed, mc.landed
+        ),
+        format!("  descent time            {}", p(mc.descent_time_h, 2, "h")),
+        format!(
+            "  landing velocity        {}",
+            p(mc.landing_velocity_m_s, 3, "m/s")
+        ),
+        format!("  subsidence              {}", p(mc.subsidence_mm, 1, "mm")),
+        format!("  ascent time             {}", p(mc.ascent_time_h, 2, "h")),
+        format!(
+            "  P(fail)                 sinks {:.3}, descent time {:.3}, subsidence {:.3}, rises {:.3}",
+            f.sinks, f.descent_time, f.subsidence, f.rises
+        ),
+    ]
 }
 
 fn csv_opt(value: Option<f64>) -> String {
@@ -257,6 +459,12 @@ pub fn csv(r: &Report) -> Result<String, csv::Error> {
         "simulated_descent_time_h",
         "landing_velocity_m_s",
         "subsidence_mm",
+        "ascent_velocity_m_s",
+        "ascent_time_h",
+        "surfacing_time_h",
+        "landing_offset_m",
+        "landing_bearing_deg",
+        "surfacing_offset_m",
         "feasible",
     ]
     .iter()
@@ -275,6 +483,12 @@ pub fn csv(r: &Report) -> Result<String, csv::Error> {
         csv_opt(r.simulated_descent_time_h),
         csv_opt(r.landing_velocity_m_s),
         csv_opt(r.subsidence_mm),
+        csv_opt(r.ascent_velocity_m_s),
+        csv_opt(r.ascent_time_h),
+        csv_opt(r.surfacing_time_h),
+        csv_opt(r.landing_offset_m),
+        csv_opt(r.landing_bearing_deg),
+        csv_opt(r.surfacing_offset_m),
         r.feasible.to_string(),
     ];
     for c in &r.checks {

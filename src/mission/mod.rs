@@ -2,6 +2,7 @@
 //!
 //! Pure apart from [`load::read`]/[`load::load`], which read a file's text.
 
+pub mod dive;
 pub mod error;
 pub mod load;
 pub mod save;
@@ -15,9 +16,11 @@ pub use schema::{Design, Mission};
 impl Mission {
     /// A 64-bit FNV-1a fingerprint of every model parameter that changes a prediction or the
     /// optimisation (everything but the name, the site's name, the design and the optimiser's
-    /// settings), as 16 hex digits. Files derived from a mission carry it as provenance.
+    /// settings), as 16 hex digits. Files derived from a mission carry it as provenance. The
+    /// optional `[water]`, `[buoyancy]`, `[ascent]` and `[current]` tables count only when
+    /// present, so a paper mission keeps its fingerprint; `[uncertainty]` never counts.
     pub fn model_fingerprint(&self) -> String {
-        let model = serde_json::json!({
+        let mut model = serde_json::json!({
             "lander": self.lander,
             "drag": self.drag,
             "subsidence": self.subsidence,
@@ -30,6 +33,22 @@ impl Mission {
                 "plate_area_m2": [self.search.plate_area_min_m2, self.search.plate_area_max_m2],
             },
         });
+        // The dive tables join the fingerprint only when present, so a paper mission's
+        // fingerprint (and every file derived from it) stays what it was.
+        if let Some(map) = model.as_object_mut() {
+            if !schema::is_default(&self.water) {
+                map.insert("water".into(), serde_json::json!(self.water));
+            }
+            if !schema::is_default(&self.buoyancy) {
+                map.insert("buoyancy".into(), serde_json::json!(self.buoyancy));
+            }
+            if !schema::is_default(&self.ascent) {
+                map.insert("ascent".into(), serde_json::json!(self.ascent));
+            }
+            if !schema::is_default(&self.current) {
+                map.insert("current".into(), serde_json::json!(self.current));
+            }
+        }
         let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
         for byte in model.to_string().bytes() {
             hash ^= u64::from(byte);

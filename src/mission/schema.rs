@@ -36,6 +36,24 @@ pub struct Mission {
     /// uncalibrated mission.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub calibration: Option<CalibrationRecord>,
+    /// The water column (optional; default the constant `environment.water_density_kg_m3`).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub water: super::dive::WaterSpec,
+    /// How buoyancy changes with density and depth (optional; default constant, the paper).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub buoyancy: super::dive::BuoyancySpec,
+    /// The ascent after release (optional; default: only the weight stack is dropped).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub ascent: super::dive::AscentSpec,
+    /// The current profile (optional; default none).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub current: super::dive::CurrentSpec,
+    /// Declared uncertainties for the Monte Carlo (optional; default none).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub uncertainty: super::dive::UncertaintySpec,
+    /// Cache of the TEOS-10 density table built from `water` (never serialised; compares equal).
+    #[serde(skip)]
+    pub water_cache: crate::physics::water::ColumnCache,
 }
 
 /// Provenance of a calibration from a dive log (the `[calibration]` table `lander calibrate`
@@ -64,6 +82,11 @@ pub struct CalibrationRecord {
     pub rms_before_m: f64,
     /// RMS depth error at the log's fixes with the calibrated values as written, m.
     pub rms_after_m: f64,
+}
+
+/// Whether a value equals its type's default (an optional table left out).
+pub(crate) fn is_default<T: Default + PartialEq>(value: &T) -> bool {
+    *value == T::default()
 }
 
 /// Masses and buoyancies of the lander (paper Sec. 2.1, Table 3, Appendix B).
