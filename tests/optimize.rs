@@ -103,6 +103,26 @@ fn the_shipped_set_is_what_the_tool_makes_now() {
     assert_eq!(embedded, fresh);
 }
 
+/// Every shipped set `assets/pareto/NAME.csv` is what `lander optimize missions/NAME.toml`
+/// makes now, and is the one the planner picks for that mission.
+#[test]
+fn every_shipped_set_matches_a_fresh_run_of_its_mission() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    assert!(pareto_file::SHIPPED.len() >= 3);
+    for (path, text) in pareto_file::SHIPPED {
+        let name = Path::new(path).file_stem().unwrap().to_str().unwrap();
+        let mission_path = root.join("missions").join(format!("{name}.toml"));
+        let (m, _) = lander::mission::load(Some(&mission_path)).unwrap();
+        let fresh = optimize::optimize(&m, &settings_of(&m), |_| {}).unwrap();
+        assert!(
+            pareto_file::to_csv(&fresh) == *text,
+            "{path} is stale: regenerate it with \
+             `cargo run --release -- optimize missions/{name}.toml --out {path}`"
+        );
+        assert_eq!(pareto_file::shipped_for(&m), Some(fresh), "{path}");
+    }
+}
+
 #[test]
 fn a_set_for_another_mission_is_refused() {
     let m = paper();
@@ -425,4 +445,32 @@ fn a_changed_depth_moves_the_front() {
     );
     // Deeper water needs a faster lander for the same time limit.
     assert!(front.segments[0].min_m_s > ExactFront::of(&paper()).unwrap().segments[0].min_m_s);
+}
+
+/// With a water profile the front is not the closed-form curve: the metrics that need it are
+/// left out (null), never computed against the wrong curve.
+#[test]
+fn a_water_profile_mission_has_no_closed_form_front() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let path = root.join("missions/western-pacific-2021-seawater.toml");
+    let (m, _) = lander::mission::load(Some(&path)).unwrap();
+    assert_eq!(
+        lander::optimize::front::ExactFront::of(&m).unwrap_err(),
+        lander::optimize::front::FrontError::NotClosedForm
+    );
+    let out = assert_cmd::Command::cargo_bin("lander")
+        .unwrap()
+        .args(["optimize", path.to_str().unwrap(), "--format", "json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(v["hypervolume_ratio"].is_null() && v["igd"].is_null());
+    assert!(
+        v["exact_front_note"]
+            .as_str()
+            .unwrap()
+            .contains("no closed-form front")
+    );
+    assert_eq!(v["front"].as_array().unwrap().len(), 100);
 }

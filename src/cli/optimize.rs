@@ -117,6 +117,8 @@ struct Report {
     igd: Option<f64>,
     spread: Option<f64>,
     exact_front: Option<FrontSummary>,
+    /// Why there is no exact front, when there is none.
+    exact_front_note: Option<String>,
     knee: Option<Row>,
     target_time: Option<Target>,
     target_subsidence: Option<Target>,
@@ -233,6 +235,9 @@ fn text(r: &Report, set: &ParetoSet, m: &Mission) -> String {
             f.subsidence_at_t_min_mm
         ));
     }
+    if let Some(note) = &r.exact_front_note {
+        s.push_str(&format!("exact front: {note}\n"));
+    }
     if let (Some(hv), Some(hx), Some(ratio)) =
         (r.hypervolume, r.hypervolume_exact, r.hypervolume_ratio)
     {
@@ -333,7 +338,9 @@ pub fn run(args: &OptimizeArgs) -> Result<ExitCode, CliError> {
     };
     let elapsed_ms = start.elapsed().as_secs_f64() * 1e3;
 
-    let exact = ExactFront::of(&mission).ok();
+    let exact_result = ExactFront::of(&mission);
+    let exact_front_note = exact_result.as_ref().err().map(ToString::to_string);
+    let exact = exact_result.ok();
     let reference = (
         mission.limits.max_descent_time_h,
         mission.limits.max_subsidence_mm,
@@ -355,6 +362,7 @@ pub fn run(args: &OptimizeArgs) -> Result<ExitCode, CliError> {
         igd: measured.and_then(|m| m.igd),
         spread: measured.and_then(|m| m.spread),
         exact_front: exact.as_ref().map(summary),
+        exact_front_note,
         knee: decision::knee(&set.points).map(|i| Row::from(&set.points[i])),
         target_time: args.target_time.map(|t| Target {
             target: t,

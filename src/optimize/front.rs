@@ -42,6 +42,14 @@ pub struct VelocityRange {
 /// Why the exact front cannot be derived.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FrontError {
+    /// The mission's descent time is not L/(3600·v) of one velocity (a water profile or a
+    /// depth-dependent buoyancy), so the front is not the closed-form curve.
+    #[error(
+        "no closed-form front for this mission: with a water profile or depth-dependent \
+         buoyancy, descent time and subsidence no longer depend on one velocity, so the \
+         hypervolume ratio and IGD are not computed"
+    )]
+    NotClosedForm,
     /// Some design of the search space has no positive quadratic drag, so no terminal velocity.
     #[error(
         "the drag model gives a quadratic drag coefficient of {quadratic_n_s2_m2} N·s²/m² with \
@@ -114,6 +122,11 @@ fn describe(ranges: &[VelocityRange]) -> String {
 impl ExactFront {
     /// Derives the exact front of `mission` at its site depth.
     pub fn of(mission: &Mission) -> Result<Self, FrontError> {
+        if !crate::physics::water::column(mission).is_constant()
+            || mission.buoyancy != crate::mission::dive::BuoyancySpec::default()
+        {
+            return Err(FrontError::NotClosedForm);
+        }
         let s = &mission.search;
         let l = &mission.lander;
         let d = &mission.drag;

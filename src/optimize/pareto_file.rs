@@ -41,11 +41,23 @@ pub const MODEL_TOLERANCE: f64 = 1e-9;
 /// Path, inside the repository, of the set shipped for the embedded default mission.
 pub const SHIPPED_DEFAULT_PATH: &str = "assets/pareto/western-pacific-2021.csv";
 
-/// The shipped sets: (path in the repository, contents), built into the binary.
-pub const SHIPPED: &[(&str, &str)] = &[(
-    SHIPPED_DEFAULT_PATH,
-    include_str!("../../assets/pareto/western-pacific-2021.csv"),
-)];
+/// The shipped sets: (path in the repository, contents), built into the binary. Each
+/// `assets/pareto/NAME.csv` is made by `lander optimize missions/NAME.toml --out …` and
+/// tested against a fresh run (`tests/optimize.rs`).
+pub const SHIPPED: &[(&str, &str)] = &[
+    (
+        SHIPPED_DEFAULT_PATH,
+        include_str!("../../assets/pareto/western-pacific-2021.csv"),
+    ),
+    (
+        "assets/pareto/western-pacific-2021-calibrated.csv",
+        include_str!("../../assets/pareto/western-pacific-2021-calibrated.csv"),
+    ),
+    (
+        "assets/pareto/western-pacific-2021-seawater.csv",
+        include_str!("../../assets/pareto/western-pacific-2021-seawater.csv"),
+    ),
+];
 
 /// Why a Pareto CSV could not be used.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
