@@ -534,10 +534,127 @@ fn hint_bar_and_log_overlay_are_shown() {
     let last = screen.lines().last().unwrap_or("");
     assert!(last.contains("? help") && last.contains("q quit"), "{last}");
     assert!(
-        screen.contains("log: sea-trial-2021.csv, 12 fixes, last fix 105 min"),
+        screen.contains("log sea-trial-2021.csv: 12 fixes to 105 min, RMS 826 m"),
         "{screen}"
     );
     assert!(screen.contains("• dive log"), "{screen}");
+}
+
+/// The title's model word and the simulated landing, min, on the screen.
+fn title_and_landing(a: &App, screen: &str) -> (String, f64) {
+    let title = screen.lines().next().unwrap_or("").to_string();
+    let t = a.derived.descent.outcome.landing_time_s().expect("lands") / 60.0;
+    (title, t)
+}
+
+#[test]
+fn m_switches_to_the_calibrated_model_and_back() {
+    let mut a = app();
+    let screen = text(&drive(&mut a, 80, 24, vec![]));
+    let (title, t_paper) = title_and_landing(&a, &screen);
+    assert!(title.ends_with("model: paper"), "{title}");
+    let t_check_paper = a.derived.assessment.checks[1].value.expect("time");
+    let rms_paper = a.derived.log_rms_m[0];
+    assert!((rms_paper - 826.4).abs() < 1.0, "paper RMS {rms_paper}");
+
+    let screen = text(&drive(&mut a, 80, 24, chars("m")));
+    let (title, t_cal) = title_and_landing(&a, &screen);
+    assert!(title.ends_with("model: calibrated (drag ×0.45)"), "{title}");
+    // Calibrated on the sea-trial log: the lander lands near the logged ~100 min.
+    assert!(
+        (95.0..110.0).contains(&t_cal),
+        "calibrated landing {t_cal} min"
+    );
+    assert!(t_cal < t_paper - 30.0);
+    assert!(
+        screen.contains(&format!("lands {t_cal:.0} min")),
+        "the chart title follows:\n{screen}"
+    );
+    let t_check_cal = a.derived.assessment.checks[1].value.expect("time");
+    assert!(t_check_cal < t_check_paper);
+    assert!(
+        screen.contains(&format!("{t_check_cal:.2} ≤ 3.00 h")),
+        "the time check follows ({t_check_cal:.2}):\n{screen}"
+    );
+    let rms_cal = a.derived.log_rms_m[0];
+    assert!(rms_cal * 5.0 < rms_paper, "RMS {rms_cal} vs {rms_paper}");
+    assert!(
+        screen.contains(&format!("log RMS {rms_cal:.0} m (paper: 826 m)")),
+        "both predictions are told:\n{screen}"
+    );
+    assert!(
+        a.derived.pareto_stale,
+        "the set was made with the paper's model"
+    );
+    assert!(screen.contains("STALE: other model"), "{screen}");
+    assert!(!a.modified(), "switching the model is not an edit");
+    insta::assert_snapshot!("calibrated_model_80x24", screen);
+
+    // `r` makes a set with the calibrated model.
+    drive(&mut a, 80, 24, chars("r"));
+    assert!(!a.derived.pareto_stale);
+    let set = a.pareto.clone().expect("a set for the calibrated model");
+    for p in set.points.iter().take(5) {
+        let s = physics::steady(&a.model_mission, &p.design, 5133.0);
+        assert!((s.descent_time_h.expect("sinks") - p.descent_time_h).abs() < 1e-12);
+    }
+    // The calibrated model follows design edits too; m again gives the paper's back.
+    drive(&mut a, 80, 24, chars("jh"));
+    let t4_cal = a.derived.descent.outcome.landing_time_s().expect("lands");
+    let screen = text(&drive(&mut a, 80, 24, chars("m")));
+    let (title, _) = title_and_landing(&a, &screen);
+    assert!(title.ends_with("model: paper"), "{title}");
+    let t4_paper = a.derived.descent.outcome.landing_time_s().expect("lands");
+    assert!(t4_cal < t4_paper);
+    assert!(
+        (a.derived.log_rms_m[0] - rms_paper).abs() < 1e-9,
+        "as flown"
+    );
+}
+
+#[test]
+fn a_calibrated_mission_switches_to_the_papers_coefficients() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("missions/western-pacific-2021-calibrated.toml");
+    let args = TuiArgs {
+        mission: Some(path),
+        no_color: true,
+        ..TuiArgs::default()
+    };
+    let mut a = build_app(&args).expect("the calibrated mission loads");
+    let screen = text(&drive(&mut a, 80, 24, vec![]));
+    let (title, t_cal) = title_and_landing(&a, &screen);
+    assert!(title.ends_with("model: calibrated (drag ×0.45)"), "{title}");
+    let screen = text(&drive(&mut a, 80, 24, chars("m")));
+    let (title, t_paper) = title_and_landing(&a, &screen);
+    assert!(title.ends_with("model: paper"), "{title}");
+    assert!(t_paper > t_cal + 30.0, "{t_paper} vs {t_cal}");
+    assert_eq!(a.model_mission.drag.scale, 1.0);
+}
+
+#[test]
+fn m_without_a_dive_log_says_why_and_keeps_the_model() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("mission.toml");
+    std::fs::write(&path, mission::load::EMBEDDED_DEFAULT).expect("write");
+    let args = TuiArgs {
+        mission: Some(path),
+        no_color: true,
+        ..TuiArgs::default()
+    };
+    let mut a = build_app(&args).expect("loads");
+    let screen = text(&drive(&mut a, 80, 24, chars("m")));
+    assert!(
+        screen.contains("model not switched: no dive log to calibrate on"),
+        "{screen}"
+    );
+    assert!(
+        screen
+            .lines()
+            .next()
+            .unwrap_or("")
+            .ends_with("model: paper")
+    );
 }
 
 #[test]

@@ -130,6 +130,64 @@ pub enum ChartMode {
     Both,
 }
 
+/// Which coefficients the model uses: the mission file's, or the other side of the
+/// calibration switch (`m`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ModelChoice {
+    /// The mission file's own drag scale and added mass.
+    Mission,
+    /// The other set: calibrated on the first dive log for an uncalibrated mission, the
+    /// pre-calibration (paper's) values for a calibrated one.
+    Other,
+}
+
+/// The coefficients the calibration switch changes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Coefficients {
+    /// Scale on every drag term, dimensionless (`drag.scale`; 1 = the paper's Eq. 6, 7).
+    pub drag_scale: f64,
+    /// Added mass in heave, kg (`lander.added_mass_kg`; Table 3).
+    pub added_mass_kg: f64,
+    /// Whether these come from a calibration on a dive log.
+    pub calibrated: bool,
+}
+
+impl Coefficients {
+    /// The coefficients `mission` uses.
+    pub fn of(mission: &Mission) -> Self {
+        Coefficients {
+            drag_scale: mission.drag.scale,
+            added_mass_kg: mission.lander.added_mass_kg,
+            calibrated: mission.calibration.is_some(),
+        }
+    }
+
+    /// How the title names the model: `paper`, `calibrated (drag ×0.45)` or `drag ×0.80`.
+    pub fn label(&self) -> String {
+        if self.calibrated {
+            format!("calibrated (drag ×{:.2})", self.drag_scale)
+        } else if self.drag_scale == 1.0 {
+            "paper".to_string()
+        } else {
+            format!("drag ×{:.2}", self.drag_scale)
+        }
+    }
+
+    /// One word for the set: `paper`, `calibrated` or `drag ×0.80`.
+    pub fn short(&self) -> String {
+        if self.calibrated {
+            "calibrated".to_string()
+        } else {
+            self.label()
+        }
+    }
+
+    fn apply(&self, mission: &mut Mission) {
+        mission.drag.scale = self.drag_scale;
+        mission.lander.added_mass_kg = self.added_mass_kg;
+    }
+}
+
 /// What the user is doing.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Mode {
@@ -190,6 +248,8 @@ pub enum Action {
     Pick,
     /// Cycle the chart mode.
     CycleChart,
+    /// Switch the model between the mission's coefficients and the calibrated (or paper's) set.
+    ToggleModel,
     /// Recompute the Pareto set for the current depth (NSGA-II with the mission's settings).
     RecomputePareto,
     /// Save into the mission file (asks a path for the embedded default).
@@ -245,6 +305,8 @@ pub struct ParetoSet {
     pub points: Vec<ParetoPoint>,
     /// Water depth the set was computed for, m (descent time scales with it, Eq. 11).
     pub depth_m: f64,
+    /// The model the set was computed with.
+    pub model: ModelChoice,
 }
 
 /// Everything the screen shows, derived from the mission in [`App::recompute`].
@@ -264,6 +326,11 @@ pub struct Derived {
     pub log_depth: Vec<(f64, f64)>,
     /// Dive-log mean velocity between consecutive fixes: (t min at the midpoint, v m/s).
     pub log_velocity: Vec<(f64, f64)>,
+    /// Per dive log, the model's RMS depth error at its fixes, m, for the design and depth the
+    /// mission was loaded with (the dive the log recorded), with the model in use.
+    pub log_rms_m: Vec<f64>,
+    /// The model in use, as the title names it (`paper`, `calibrated (drag ×0.45)`).
+    pub model_label: String,
     /// Time axis end, min (covers the model and the logs).
     pub t_max_min: f64,
     /// Velocity axis end, m/s.
@@ -275,7 +342,8 @@ pub struct Derived {
     pub notes: Vec<String>,
     /// Whether the design or depth differs from what was last saved or loaded.
     pub modified: bool,
-    /// Whether the Pareto set was computed for another depth than the site's now.
+    /// Whether the Pareto set was computed for another depth than the site's now, or with the
+    /// other model.
     pub pareto_stale: bool,
     /// The Pareto set's points as (descent time h, subsidence mm).
     pub front: Vec<(f64, f64)>,
@@ -288,6 +356,18 @@ pub struct Derived {
 pub struct App {
     /// The mission; the design pane edits `design` and `site.depth_m`.
     pub mission: Mission,
+    /// Which coefficients the model uses (`m` switches).
+    pub model: ModelChoice,
+    /// The coefficients in use (the chosen side of the switch).
+    pub coefficients: Coefficients,
+    /// The other side of the switch, made on the first `m` (calibrating takes a few ms); the
+    /// error says why there is none.
+    pub other_model: Option<Result<Coefficients, String>>,
+    /// The mission with the chosen model's coefficients: what every figure is computed with.
+    /// Its design and depth follow `mission`'s in [`App::recompute`].
+    pub model_mission: Mission,
+    /// The design and depth the mission was loaded with: the dive its logs recorded.
+    pub logged: (Design, f64),
     /// Where the mission came from (its text is what saving edits).
     pub source: Source,
     /// Dive logs named by the mission.
@@ -352,8 +432,20 @@ impl App {
             Err(e) => (Vec::new(), Some(e)),
         };
         let saved = (mission.design, mission.site.depth_m);
-        let derived = Self::derive(&mission, &logs, None, saved);
+        let derived = Self::derive(
+            &mission,
+            &logs,
+            None,
+            saved,
+            saved,
+            (ModelChoice::Mission, Coefficients::of(&mission)),
+        );
         App {
+            model: ModelChoice::Mission,
+            coefficients: Coefficients::of(&mission),
+            other_model: None,
+            model_mission: mission.clone(),
+            logged: saved,
             mission,
             source,
             logs,
@@ -378,7 +470,11 @@ impl App {
     pub fn set_pareto(&mut self, mut points: Vec<ParetoPoint>, depth_m: f64) {
         points.retain(|p| p.descent_time_h.is_finite() && p.subsidence_mm.is_finite());
         points.sort_by(|a, b| a.descent_time_h.total_cmp(&b.descent_time_h));
-        self.pareto = Some(ParetoSet { points, depth_m });
+        self.pareto = Some(ParetoSet {
+            points,
+            depth_m,
+            model: self.model,
+        });
         self.recompute();
         self.pareto_cursor = self.nearest_pareto_point().unwrap_or(0);
     }
@@ -388,7 +484,7 @@ impl App {
     /// settings (about 5 ms). Says on the message line what happened.
     pub fn recompute_pareto(&mut self) {
         let depth_m = self.mission.site.depth_m;
-        match crate::optimize::set_for(&self.mission) {
+        match crate::optimize::set_for(&self.model_mission) {
             Ok(set) => {
                 let n = set.points.len();
                 self.set_pareto(set.points, depth_m);
@@ -449,14 +545,27 @@ impl App {
     /// Recomputes everything shown from the mission: the assessment, the descent series, the
     /// flags, the Pareto overlay and the modified mark. The only place derived state is set.
     pub fn recompute(&mut self) {
-        self.derived = Self::derive(&self.mission, &self.logs, self.pareto.as_ref(), self.saved);
+        self.model_mission.design = self.mission.design;
+        self.model_mission.site.depth_m = self.mission.site.depth_m;
+        self.derived = Self::derive(
+            &self.model_mission,
+            &self.logs,
+            self.pareto.as_ref(),
+            self.saved,
+            self.logged,
+            (self.model, self.coefficients),
+        );
     }
 
+    /// Everything shown, from `mission` (the file's mission with the chosen model's
+    /// coefficients).
     fn derive(
         mission: &Mission,
         logs: &[DiveLog],
         pareto: Option<&ParetoSet>,
         saved: (Design, f64),
+        logged: (Design, f64),
+        (model, coefficients): (ModelChoice, Coefficients),
     ) -> Derived {
         let design = mission.design;
         let depth_m = mission.site.depth_m;
@@ -490,6 +599,10 @@ impl App {
                 )
             }));
         }
+        let log_rms_m = logs
+            .iter()
+            .map(|log| crate::calibrate::log_rms_m(mission, &logged.0, logged.1, log))
+            .collect();
         let t_end = depth_series
             .iter()
             .chain(&log_depth)
@@ -569,7 +682,7 @@ impl App {
         });
         Derived {
             modified: (design, depth_m) != saved,
-            pareto_stale: pareto.is_some_and(|p| p.depth_m != depth_m),
+            pareto_stale: pareto.is_some_and(|p| p.depth_m != depth_m || p.model != model),
             assessment,
             descent,
             sample_interval_s,
@@ -577,6 +690,8 @@ impl App {
             velocity_series,
             log_depth,
             log_velocity,
+            log_rms_m,
+            model_label: coefficients.label(),
             t_max_min,
             v_max_m_s,
             flags,
@@ -780,6 +895,7 @@ impl App {
                 };
             }
             Action::RecomputePareto => self.recompute_pareto(),
+            Action::ToggleModel => self.toggle_model(),
             Action::Save => self.save(false),
             Action::SaveAs => self.ask_path(false),
             Action::Input(c) => match &mut self.mode {
@@ -819,6 +935,74 @@ impl App {
             Action::Cancel => self.mode = Mode::Normal,
             Action::Submit => self.submit(),
         }
+    }
+
+    /// The other side of the calibration switch: for a calibrated mission the values it had
+    /// before ([`crate::calibrate::uncalibrated`]); otherwise the drag scale fitted to the
+    /// first dive log for the design and depth the mission was loaded with.
+    fn make_other_model(&self) -> Result<Coefficients, String> {
+        if let Some(before) = crate::calibrate::uncalibrated(&self.mission) {
+            return Ok(Coefficients::of(&before));
+        }
+        let Some(log) = self.logs.first() else {
+            return Err(match &self.log_error {
+                Some(e) => format!("no dive log to calibrate on ({e})"),
+                None => "no dive log to calibrate on: the mission names none".to_string(),
+            });
+        };
+        let mut flown = self.mission.clone();
+        flown.design = self.logged.0;
+        flown.site.depth_m = self.logged.1;
+        crate::calibrate::calibrated_mission(&flown, log)
+            .map(|m| Coefficients {
+                calibrated: true,
+                ..Coefficients::of(&m)
+            })
+            .map_err(|e| format!("calibration on {} failed: {e}", log.name))
+    }
+
+    /// `m`: switches the model between the mission's coefficients and the other set, and says
+    /// on the message line how each predicts the logged dive.
+    fn toggle_model(&mut self) {
+        if self.other_model.is_none() {
+            self.other_model = Some(self.make_other_model());
+        }
+        let other = match &self.other_model {
+            Some(Ok(c)) => *c,
+            Some(Err(e)) => {
+                let e = e.clone();
+                self.error(format!("model not switched: {e}"));
+                return;
+            }
+            None => return,
+        };
+        let before_rms = self.derived.log_rms_m.first().copied();
+        let before = self.coefficients.short();
+        let mut model_mission = self.mission.clone();
+        (self.model, self.coefficients) = match self.model {
+            ModelChoice::Mission => {
+                other.apply(&mut model_mission);
+                model_mission.calibration = None;
+                (ModelChoice::Other, other)
+            }
+            ModelChoice::Other => (ModelChoice::Mission, Coefficients::of(&self.mission)),
+        };
+        self.model_mission = model_mission;
+        self.recompute();
+        let landing = match self.derived.descent.outcome.landing_time_s() {
+            Some(t) => format!("lands {:.0} min", t / 60.0),
+            None => "does not land".to_string(),
+        };
+        let rms = match (self.derived.log_rms_m.first(), before_rms) {
+            (Some(now), Some(was)) => {
+                format!(" · log RMS {now:.0} m ({before}: {was:.0} m)")
+            }
+            _ => String::new(),
+        };
+        self.info(format!(
+            "model: {} · {landing}{rms}",
+            self.derived.model_label
+        ));
     }
 
     fn pick(&mut self) {

@@ -266,6 +266,14 @@ pub const BINDINGS: &[Binding] = &[
         hint: Some("chart"),
     },
     Binding {
+        keys: &[(ch('m'), A::ToggleModel)],
+        label: "m",
+        hint_keys: "m",
+        scope: Scope::Main,
+        help: "model: paper/calibrated",
+        hint: Some("model"),
+    },
+    Binding {
         keys: &[(ch('?'), A::ToggleHelp), (plain(K::F(1)), A::ToggleHelp)],
         label: "? F1",
         hint_keys: "?",

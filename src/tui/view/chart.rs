@@ -127,6 +127,9 @@ fn depth(frame: &mut Frame, area: Rect, app: &App, theme: Theme) {
         "· {} ",
         outcome_short(&d.descent.outcome)
     )));
+    if let Some(rms) = d.log_rms_m.first() {
+        title.push(Span::raw(format!("· RMS {rms:.0} m")));
+    }
     let chart = Chart::new(sets)
         .block(
             super::pane(Line::from(title), false, theme)

@@ -44,17 +44,44 @@ pub fn steps_line() -> String {
     format!("one step: {}", parts.join(", "))
 }
 
+/// Lines a column of `groups` takes: each group and a blank line between groups.
+fn column_height(groups: &[&Vec<Line<'static>>]) -> usize {
+    groups.iter().map(|g| g.len()).sum::<usize>() + groups.len().saturating_sub(1)
+}
+
+/// Groups of help lines, borrowed.
+type Column<'a> = Vec<&'a Vec<Line<'static>>>;
+
+/// Shares the groups out between two columns so the taller is as short as possible, each
+/// column keeping the groups' order and the first group (the design pane) on the left.
+pub fn split_columns<'a>(groups: &'a [Vec<Line<'static>>]) -> (Column<'a>, Column<'a>) {
+    let n = groups.len().min(16);
+    let sides = |mask: u32| {
+        let (mut l, mut r) = (Vec::new(), Vec::new());
+        for (i, g) in groups.iter().enumerate() {
+            if i < n && mask & (1 << i) != 0 {
+                r.push(g);
+            } else {
+                l.push(g);
+            }
+        }
+        (l, r)
+    };
+    let best = (0..1u32 << n)
+        .step_by(2)
+        .min_by_key(|&mask| {
+            let (l, r) = sides(mask);
+            column_height(&l).max(column_height(&r))
+        })
+        .unwrap_or(0);
+    sides(best)
+}
+
 /// Draws the help overlay over `area`, in two columns.
 pub fn render(frame: &mut Frame, area: Rect, theme: Theme) {
     let groups = groups(theme);
-    // Split the groups, in order, into two columns of nearly equal height.
-    let height = |gs: &[Vec<Line>]| -> usize {
-        gs.iter().map(|g| g.len()).sum::<usize>() + gs.len().saturating_sub(1)
-    };
-    let split = (0..=groups.len())
-        .min_by_key(|&k| height(&groups[..k]).max(height(&groups[k..])))
-        .unwrap_or(0);
-    let column = |gs: &[Vec<Line<'static>>]| -> Vec<Line<'static>> {
+    let (left_groups, right_groups) = split_columns(&groups);
+    let column = |gs: &[&Vec<Line<'static>>]| -> Vec<Line<'static>> {
         let mut out = Vec::new();
         for g in gs {
             if !out.is_empty() {
@@ -64,8 +91,8 @@ pub fn render(frame: &mut Frame, area: Rect, theme: Theme) {
         }
         out
     };
-    let left = column(&groups[..split]);
-    let right = column(&groups[split..]);
+    let left = column(&left_groups);
+    let right = column(&right_groups);
     let rows = left.len().max(right.len()) + 2;
     let rect = super::centered(area, area.width, u16::try_from(rows).unwrap_or(u16::MAX));
     frame.render_widget(Clear, rect);

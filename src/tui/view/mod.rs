@@ -91,32 +91,46 @@ pub(crate) fn pane<'a>(title: impl Into<Line<'a>>, focused: bool, theme: Theme) 
         .title_style(theme.title())
 }
 
-/// The top line: program, mission, depth, file and the modified mark.
+/// The top line: program, mission, depth, file and the modified mark on the left, the model in
+/// use on the right. The model and the depth are always shown; when the line is short the
+/// file goes first, then the program's name, then the mission's name is shortened.
 fn render_title(frame: &mut Frame, area: Rect, app: &App, theme: Theme) {
-    let mut spans = vec![
-        Span::styled(" lander", theme.title()),
-        Span::raw(format!(
-            " · {} · {} m · {}",
-            app.mission.name,
-            app.value_text(super::app::Field::Depth),
-            app.source.display_name()
-        )),
-    ];
-    if app.modified() {
-        spans.push(Span::styled(" · * unsaved", theme.warn()));
-    }
-    let scale = app.mission.drag.scale;
-    let model = if scale == 1.0 {
-        " model: paper".to_string()
-    } else {
-        format!(" model: drag ×{scale}")
+    let model = format!("model: {} ", app.derived.model_label);
+    let model_width = model.chars().count();
+    let room = usize::from(area.width).saturating_sub(model_width + 1);
+    let depth = format!("{} m", app.value_text(super::app::Field::Depth));
+    let file = app.source.display_name();
+    let left = |with_lander: bool, name: &str, with_file: bool| {
+        let mut spans = Vec::new();
+        if with_lander {
+            spans.push(Span::styled(" lander", theme.title()));
+            spans.push(Span::raw(" ·"));
+        }
+        spans.push(Span::raw(format!(" {name} · {depth}")));
+        if with_file {
+            spans.push(Span::raw(format!(" · {file}")));
+        }
+        if app.modified() {
+            spans.push(Span::styled(" · * unsaved", theme.warn()));
+        }
+        spans
     };
-    let used: usize = spans.iter().map(Span::width).sum();
-    let room = usize::from(area.width).saturating_sub(used);
-    if room > model.chars().count() {
-        spans.push(Span::raw(" ".repeat(room - model.chars().count() - 1)));
-        spans.push(Span::styled(model, theme.dim()));
-    }
+    let width = |spans: &[Span]| spans.iter().map(Span::width).sum::<usize>();
+    let name = app.mission.name.as_str();
+    let mut spans = [(true, true), (true, false), (false, false)]
+        .into_iter()
+        .map(|(l, f)| left(l, name, f))
+        .find(|s| width(s) <= room)
+        .unwrap_or_else(|| {
+            // Shorten the mission's name until the line fits.
+            let bare = width(&left(false, "", false));
+            let keep = room.saturating_sub(bare + 1);
+            let short: String = name.chars().take(keep).collect();
+            left(false, &format!("{short}…"), false)
+        });
+    let used = width(&spans);
+    spans.push(Span::raw(" ".repeat(room.saturating_sub(used) + 1)));
+    spans.push(Span::styled(model, theme.dim()));
     frame.render_widget(Paragraph::new(Line::from(spans)), area);
 }
 
@@ -133,12 +147,13 @@ fn render_status(frame: &mut Frame, area: Rect, app: &App, theme: Theme) {
                 (Some(e), _) => format!("dive log not loaded: {e}"),
                 (None, []) => "no dive log named by the mission".to_string(),
                 (None, logs) => format!(
-                    "log: {}",
+                    "log {}",
                     logs.iter()
-                        .map(|l| {
+                        .zip(&app.derived.log_rms_m)
+                        .map(|(l, rms)| {
                             let last_min = l.points.last().map_or(0.0, |p| p.t_s / 60.0);
                             format!(
-                                "{}, {} fixes, last fix {last_min:.0} min",
+                                "{}: {} fixes to {last_min:.0} min, RMS {rms:.0} m",
                                 l.name,
                                 l.points.len()
                             )

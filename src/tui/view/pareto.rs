@@ -45,12 +45,16 @@ pub fn render(frame: &mut Frame, area: Rect, app: &App, theme: Theme) {
         theme.title(),
     )];
     if app.derived.pareto_stale {
-        title.push(Span::styled(
+        let why = if set.model == app.model {
             format!(
-                "{} STALE: set is for {} m · r recomputes ",
-                theme::FLAG_SYMBOL,
+                "set is for {} m · r recomputes",
                 trim_number(set.depth_m, 0, 2)
-            ),
+            )
+        } else {
+            "other model · r: new set".to_string()
+        };
+        title.push(Span::styled(
+            format!("{} STALE: {why} ", theme::FLAG_SYMBOL),
             theme.warn(),
         ));
     }
