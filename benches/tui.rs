@@ -1,7 +1,8 @@
 //! The planner's per-keystroke work and its start-up, measured on a `TestBackend`.
 //!
 //! `keystroke_120x40`: one design change (recompute the assessment and the descent series) and
-//! one 120×40 frame rendered; target < 2 ms. `startup_to_first_frame`: load the embedded
+//! one 120×40 frame rendered; target < 2 ms. `keystroke_map_120x40`: the same with the design
+//! map shown (its sweep redone at the panel's resolution). `startup_to_first_frame`: load the embedded
 //! mission, its dive log and its shipped Pareto set, draw the first 80×24 frame; target
 //! < 100 ms. `recompute_pareto_set_for_new_depth`: the `r` key after a depth change (a full
 //! NSGA-II run with the mission's settings).
@@ -34,6 +35,26 @@ fn bench(c: &mut Criterion) {
             app.update(Action::Adjust(dir, Step::Normal));
             terminal
                 .draw(|f| view::render(f, black_box(&app)))
+                .expect("draw");
+        });
+    });
+
+    // The same keystroke with the design map shown: the sweep over ballast × plate at the
+    // panel's resolution (76 × 31 designs at 120×40) is redone and drawn.
+    let mut map_app = build_app(&args).expect("embedded default");
+    map_app.set_screen(120, 40);
+    map_app.update(Action::CycleView);
+    assert!(
+        matches!(map_app.derived.map, Some(Ok(_))),
+        "the map is made"
+    );
+    map_app.field = Field::Ballast;
+    c.bench_function("keystroke_map_120x40", |b| {
+        b.iter(|| {
+            dir = -dir;
+            map_app.update(Action::Adjust(dir, Step::Normal));
+            terminal
+                .draw(|f| view::render(f, black_box(&map_app)))
                 .expect("draw");
         });
     });

@@ -8,7 +8,7 @@ use lander::cli::tui::{MarkerArg, TuiArgs, build_app};
 use lander::mission::{self, Design};
 use lander::optimize::ParetoPoint;
 use lander::physics;
-use lander::tui::app::{ChartMode, Mode};
+use lander::tui::app::{BodyView, ChartMode, Mode};
 use lander::tui::{self, App};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
@@ -448,12 +448,15 @@ fn ctrl_c_quits_and_asks_once_when_unsaved() {
 
 #[test]
 fn no_panic_at_any_small_size() {
-    let states: [fn() -> Vec<io::Result<Event>>; 5] = [
+    let states: [fn() -> Vec<io::Result<Event>>; 8] = [
         Vec::new,
         || chars("?"),
         || vec![key(KeyCode::Enter)],
         || chars("jhq"),
         || chars("cc"),
+        || chars("v"),
+        || chars("vt"),
+        || chars("mv"),
     ];
     let mut sizes: Vec<(u16, u16)> = (1..=30)
         .flat_map(|w| (1..=10).map(move |h| (w, h)))
@@ -655,6 +658,150 @@ fn m_without_a_dive_log_says_why_and_keeps_the_model() {
             .unwrap_or("")
             .ends_with("model: paper")
     );
+}
+
+/// Row and column (in characters) of the first `symbol` on the screen.
+fn find(screen: &str, symbol: char) -> Option<(usize, usize)> {
+    screen
+        .lines()
+        .enumerate()
+        .find_map(|(r, l)| l.chars().position(|c| c == symbol).map(|c| (r, c)))
+}
+
+#[test]
+fn snapshot_design_map_80x24() {
+    let mut a = app();
+    let screen = text(&drive(&mut a, 80, 24, chars("v")));
+    assert_eq!(a.view, BodyView::Map);
+    assert!(
+        screen.contains("Map: descent time h · 5 spheres"),
+        "{screen}"
+    );
+    for legend in [
+        "░ ",
+        "▒ ",
+        "▓ ",
+        "█ ",
+        "✗ fails a check",
+        "◆ this design",
+        "○ Pareto",
+    ] {
+        assert!(screen.contains(legend), "{legend:?} missing:\n{screen}");
+    }
+    assert!(
+        screen.contains("370 kg") && screen.contains("580 kg"),
+        "{screen}"
+    );
+    // The checks stay in view beside the map.
+    assert!(screen.contains("READY"), "{screen}");
+    insta::assert_snapshot!("design_map_80x24", screen);
+
+    let screen = text(&drive(&mut a, 80, 24, chars("t")));
+    assert!(screen.contains("Map: subsidence mm"), "{screen}");
+    insta::assert_snapshot!("design_map_subsidence_80x24", screen);
+    let screen = text(&drive(&mut a, 80, 24, chars("v")));
+    assert!(screen.contains("Depth vs time"), "v goes back: {screen}");
+}
+
+#[test]
+fn the_map_is_a_sweep_of_the_search_space_at_the_panel_resolution() {
+    let mut a = app();
+    drive(&mut a, 120, 40, chars("v"));
+    let map = a.derived.map.clone().expect("shown").expect("made");
+    let (nx, ny) = lander::tui::view::map::grid_dims(120, 40);
+    assert_eq!(
+        (map.sweep.x.values.len(), map.sweep.y.values.len()),
+        (nx, ny)
+    );
+    assert_eq!(map.sweep.x.values[0], 370.0);
+    assert_eq!(map.sweep.x.values[nx - 1], 580.0);
+    assert_eq!(map.sweep.y.values[ny - 1], 1.2);
+    // Every cell is the steady model of its design (paper Eq. 11, 12, checks 14-16).
+    let m = &a.model_mission;
+    for (iy, &plate) in map.sweep.y.values.iter().enumerate().step_by(7) {
+        for (ix, &ballast) in map.sweep.x.values.iter().enumerate().step_by(11) {
+            let d = Design {
+                spheres: 5,
+                ballast_kg: ballast,
+                plate_area_m2: plate,
+            };
+            let want = physics::assess(m, &d, 5133.0);
+            let cell = map.sweep.cell(ix, iy);
+            assert_eq!(cell.descent_time_h, want.steady.descent_time_h);
+            assert_eq!(cell.failed.none(), want.feasible(), "{d:?}");
+        }
+    }
+    // Some designs fail (light ballast with a large plate is too slow), most pass.
+    let failing = map.sweep.cells.iter().filter(|c| !c.failed.none()).count();
+    assert!(
+        failing > 0 && failing < map.sweep.cells.len() / 2,
+        "{failing}"
+    );
+    // The shipped set's 5-sphere designs are drawn on it.
+    let fives = a
+        .pareto
+        .as_ref()
+        .expect("set")
+        .points
+        .iter()
+        .filter(|p| p.design.spheres == 5)
+        .count();
+    assert!(fives > 0 && !map.pareto_cells.is_empty());
+    // A smaller terminal gets a coarser map, recomputed on resize.
+    drive(&mut a, 80, 24, vec![Ok(Event::Resize(80, 24))]);
+    let small = a.derived.map.clone().expect("shown").expect("made");
+    assert_eq!(
+        small.sweep.x.values.len(),
+        lander::tui::view::map::grid_dims(80, 24).0
+    );
+}
+
+#[test]
+fn the_map_mark_moves_with_ballast_and_the_map_follows_spheres() {
+    let mut a = app();
+    let screen = text(&drive(&mut a, 80, 24, chars("vjj")));
+    assert_eq!(a.field, lander::tui::app::Field::Ballast);
+    let mark = a.derived.map.clone().expect("shown").expect("made").mark;
+    let (row, col) = find(&screen, '◆').expect("the current design is on the map");
+    // Ballast 392 → 492 kg (coarse step up ten times): the mark moves right, same row.
+    let keys = (0..10).map(|_| key(KeyCode::Char('L'))).collect();
+    let screen = text(&drive(&mut a, 80, 24, keys));
+    assert_eq!(a.mission.design.ballast_kg, 492.0);
+    let moved = a.derived.map.clone().expect("shown").expect("made").mark;
+    let (row2, col2) = find(&screen, '◆').expect("still on the map");
+    assert_eq!(row2, row);
+    assert!(col2 > col + 10, "{col} → {col2}");
+    assert!(moved.expect("on").0 > mark.expect("on").0);
+    // Ballast beyond the search space: the mark leaves the map and the legend says so.
+    let keys = (0..10).map(|_| key(KeyCode::Char('L'))).collect();
+    let screen = text(&drive(&mut a, 80, 24, keys));
+    assert!(screen.contains("◆ design off map"), "{screen}");
+    // Four spheres: the title and the sweep follow.
+    let before = a.derived.map.clone();
+    let screen = text(&drive(&mut a, 80, 24, chars("kh")));
+    assert_eq!(a.mission.design.spheres, 4);
+    assert!(screen.contains("· 4 spheres"), "{screen}");
+    assert_ne!(before, a.derived.map);
+}
+
+#[test]
+fn tab_in_the_map_view_keeps_the_design_pane() {
+    let mut a = app();
+    let screen = text(&drive(
+        &mut a,
+        80,
+        24,
+        vec![
+            key(KeyCode::Tab),
+            Ok(Event::Key(KeyEvent::new(
+                KeyCode::Char('v'),
+                KeyModifiers::NONE,
+            ))),
+            key(KeyCode::Tab),
+        ],
+    ));
+    assert_eq!(a.focus, lander::tui::app::Pane::Design);
+    assert!(screen.contains("v shows it again"), "{screen}");
 }
 
 #[test]

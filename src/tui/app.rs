@@ -130,6 +130,147 @@ pub enum ChartMode {
     Both,
 }
 
+/// What the right-hand side of the screen shows (`v` cycles).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BodyView {
+    /// The descent chart and the Pareto picker.
+    Charts,
+    /// The design map: a heat map over ballast × plate area (paper Figure 5).
+    Map,
+}
+
+/// What the design map shades (`t` toggles).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MapQuantity {
+    /// Steady descent time, h (Eq. 11).
+    DescentTime,
+    /// Subsidence, mm (Eq. 12).
+    Subsidence,
+}
+
+impl MapQuantity {
+    /// The name in the map's title.
+    pub fn name(self) -> &'static str {
+        match self {
+            MapQuantity::DescentTime => "descent time",
+            MapQuantity::Subsidence => "subsidence",
+        }
+    }
+
+    /// The unit.
+    pub fn unit(self) -> &'static str {
+        match self {
+            MapQuantity::DescentTime => "h",
+            MapQuantity::Subsidence => "mm",
+        }
+    }
+
+    /// The value of a cell, if it has one (it sinks).
+    pub fn of(self, cell: &crate::sweep::Cell) -> Option<f64> {
+        match self {
+            MapQuantity::DescentTime => cell.descent_time_h,
+            MapQuantity::Subsidence => cell.subsidence_mm,
+        }
+    }
+}
+
+/// The design map as shown: the sweep over ballast (columns) × plate area (rows) at the current
+/// sphere count, depth and model, the shading bands, and where the current design and the
+/// Pareto set's designs with that sphere count fall.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DesignMap {
+    /// The sweep: x = ballast, kg; y = plate area, m² (row 0 the smallest).
+    pub sweep: crate::sweep::Sweep,
+    /// What is shaded.
+    pub quantity: MapQuantity,
+    /// Band edges in the quantity's unit, increasing: band `k` is `edges[k]..edges[k+1]`,
+    /// over the values of the cells that pass every check.
+    pub edges: [f64; 5],
+    /// The current design's cell (column, row), if it lies on the map.
+    pub mark: Option<(usize, usize)>,
+    /// Cells of the Pareto set's designs with the current sphere count.
+    pub pareto_cells: Vec<(usize, usize)>,
+}
+
+impl DesignMap {
+    /// Sweeps `mission` (its design's sphere count, the site depth) over its search space's
+    /// ballast and plate ranges on an `nx` × `ny` grid.
+    pub fn new(
+        mission: &Mission,
+        pareto: Option<&ParetoSet>,
+        quantity: MapQuantity,
+        (nx, ny): (usize, usize),
+    ) -> Result<DesignMap, String> {
+        use crate::sweep::{self, Axis, Variable};
+        let clamp = |n: usize| n.clamp(1, sweep::MAX_STEPS);
+        let xr = Variable::Ballast.default_range(mission);
+        let yr = Variable::Plate.default_range(mission);
+        let x = Axis::new("x", Variable::Ballast, xr, clamp(nx)).map_err(|e| e.to_string())?;
+        let y = Axis::new("y", Variable::Plate, yr, clamp(ny)).map_err(|e| e.to_string())?;
+        let design = mission.design;
+        let sweep = sweep::sweep(mission, &design, mission.site.depth_m, x, y)
+            .map_err(|e| e.to_string())?;
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for v in sweep
+            .cells
+            .iter()
+            .filter(|c| c.failed.none())
+            .filter_map(|c| quantity.of(c))
+        {
+            lo = lo.min(v);
+            hi = hi.max(v);
+        }
+        if !lo.is_finite() {
+            // Nothing feasible: bands over every value there is.
+            for v in sweep.cells.iter().filter_map(|c| quantity.of(c)) {
+                lo = lo.min(v);
+                hi = hi.max(v);
+            }
+        }
+        if !lo.is_finite() {
+            (lo, hi) = (0.0, 0.0);
+        }
+        let edges = std::array::from_fn(|k| lo + (hi - lo) * k as f64 / 4.0);
+        let cell_of = |d: &Design| {
+            let at = |v: f64, (a, b): (f64, f64), n: usize| {
+                if !(a..=b).contains(&v) {
+                    return None;
+                }
+                let t = if b > a { (v - a) / (b - a) } else { 0.0 };
+                Some(((t * (n.saturating_sub(1)) as f64).round() as usize).min(n - 1))
+            };
+            Some((
+                at(d.ballast_kg, xr, sweep.x.values.len())?,
+                at(d.plate_area_m2, yr, sweep.y.values.len())?,
+            ))
+        };
+        let mark = cell_of(&design);
+        let mut pareto_cells: Vec<(usize, usize)> = pareto
+            .map(|p| {
+                p.points
+                    .iter()
+                    .filter(|q| q.design.spheres == design.spheres)
+                    .filter_map(|q| cell_of(&q.design))
+                    .collect()
+            })
+            .unwrap_or_default();
+        pareto_cells.sort_unstable();
+        pareto_cells.dedup();
+        Ok(DesignMap {
+            sweep,
+            quantity,
+            edges,
+            mark,
+            pareto_cells,
+        })
+    }
+
+    /// The band (0 to 3) of `value`.
+    pub fn band(&self, value: f64) -> usize {
+        (1..4).filter(|&k| value >= self.edges[k]).count()
+    }
+}
+
 /// Which coefficients the model uses: the mission file's, or the other side of the
 /// calibration switch (`m`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -250,6 +391,10 @@ pub enum Action {
     CycleChart,
     /// Switch the model between the mission's coefficients and the calibrated (or paper's) set.
     ToggleModel,
+    /// Cycle the right-hand view: charts and Pareto, design map.
+    CycleView,
+    /// Toggle what the design map shades: descent time or subsidence.
+    ToggleMapQuantity,
     /// Recompute the Pareto set for the current depth (NSGA-II with the mission's settings).
     RecomputePareto,
     /// Save into the mission file (asks a path for the embedded default).
@@ -331,6 +476,8 @@ pub struct Derived {
     pub log_rms_m: Vec<f64>,
     /// The model in use, as the title names it (`paper`, `calibrated (drag ×0.45)`).
     pub model_label: String,
+    /// The design map when it is shown (or why it cannot be made).
+    pub map: Option<Result<DesignMap, String>>,
     /// Time axis end, min (covers the model and the logs).
     pub t_max_min: f64,
     /// Velocity axis end, m/s.
@@ -386,6 +533,12 @@ pub struct App {
     pub field: Field,
     /// Which curves the chart shows.
     pub chart: ChartMode,
+    /// What the right-hand side shows.
+    pub view: BodyView,
+    /// What the design map shades.
+    pub map_quantity: MapQuantity,
+    /// The terminal's size, columns × rows (the map's resolution follows it).
+    pub screen: (u16, u16),
     /// What the user is doing.
     pub mode: Mode,
     /// The message line.
@@ -439,6 +592,7 @@ impl App {
             saved,
             saved,
             (ModelChoice::Mission, Coefficients::of(&mission)),
+            None,
         );
         App {
             model: ModelChoice::Mission,
@@ -456,6 +610,9 @@ impl App {
             focus: Pane::Design,
             field: Field::Depth,
             chart: ChartMode::Depth,
+            view: BodyView::Charts,
+            map_quantity: MapQuantity::DescentTime,
+            screen: (super::view::MIN_WIDTH, super::view::MIN_HEIGHT),
             mode: Mode::Normal,
             message: None,
             saved,
@@ -554,7 +711,24 @@ impl App {
             self.saved,
             self.logged,
             (self.model, self.coefficients),
+            (self.view == BodyView::Map).then(|| {
+                (
+                    self.map_quantity,
+                    super::view::map::grid_dims(self.screen.0, self.screen.1),
+                )
+            }),
         );
+    }
+
+    /// Tells the app the terminal's size (at start and on every resize): the design map's
+    /// resolution follows it.
+    pub fn set_screen(&mut self, width: u16, height: u16) {
+        if self.screen != (width, height) {
+            self.screen = (width, height);
+            if self.view == BodyView::Map {
+                self.recompute();
+            }
+        }
     }
 
     /// Everything shown, from `mission` (the file's mission with the chosen model's
@@ -566,6 +740,7 @@ impl App {
         saved: (Design, f64),
         logged: (Design, f64),
         (model, coefficients): (ModelChoice, Coefficients),
+        map: Option<(MapQuantity, (usize, usize))>,
     ) -> Derived {
         let design = mission.design;
         let depth_m = mission.site.depth_m;
@@ -692,6 +867,7 @@ impl App {
             log_velocity,
             log_rms_m,
             model_label: coefficients.label(),
+            map: map.map(|(quantity, dims)| DesignMap::new(mission, pareto, quantity, dims)),
             t_max_min,
             v_max_m_s,
             flags,
@@ -795,7 +971,10 @@ impl App {
                 self.handle_key(k);
                 true
             }
-            Event::Resize(..) => true,
+            Event::Resize(w, h) => {
+                self.set_screen(*w, *h);
+                true
+            }
             _ => false,
         }
     }
@@ -850,6 +1029,10 @@ impl App {
                     Mode::Help
                 };
             }
+            Action::FocusNext | Action::FocusPrev if self.view == BodyView::Map => {
+                self.focus = Pane::Design;
+                self.info("the Pareto pane is under the map: v shows it again");
+            }
             Action::FocusNext | Action::FocusPrev => {
                 self.focus = match self.focus {
                     Pane::Design => Pane::Pareto,
@@ -896,6 +1079,29 @@ impl App {
             }
             Action::RecomputePareto => self.recompute_pareto(),
             Action::ToggleModel => self.toggle_model(),
+            Action::CycleView => {
+                self.view = match self.view {
+                    BodyView::Charts => BodyView::Map,
+                    BodyView::Map => BodyView::Charts,
+                };
+                if self.view == BodyView::Map {
+                    self.focus = Pane::Design;
+                }
+                self.recompute();
+            }
+            Action::ToggleMapQuantity => {
+                self.map_quantity = match self.map_quantity {
+                    MapQuantity::DescentTime => MapQuantity::Subsidence,
+                    MapQuantity::Subsidence => MapQuantity::DescentTime,
+                };
+                self.recompute();
+                if self.view != BodyView::Map {
+                    self.info(format!(
+                        "the design map will shade {}: v opens it",
+                        self.map_quantity.name()
+                    ));
+                }
+            }
             Action::Save => self.save(false),
             Action::SaveAs => self.ask_path(false),
             Action::Input(c) => match &mut self.mode {

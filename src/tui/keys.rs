@@ -274,6 +274,22 @@ pub const BINDINGS: &[Binding] = &[
         hint: Some("model"),
     },
     Binding {
+        keys: &[(ch('v'), A::CycleView)],
+        label: "v",
+        hint_keys: "v",
+        scope: Scope::Main,
+        help: "view: charts / map",
+        hint: Some("map"),
+    },
+    Binding {
+        keys: &[(ch('t'), A::ToggleMapQuantity)],
+        label: "t",
+        hint_keys: "",
+        scope: Scope::Main,
+        help: "map: time / subsidence",
+        hint: None,
+    },
+    Binding {
         keys: &[(ch('?'), A::ToggleHelp), (plain(K::F(1)), A::ToggleHelp)],
         label: "? F1",
         hint_keys: "?",

@@ -43,6 +43,9 @@ where
             .map(|_| ())
             .map_err(|e| TuiError::Output(e.to_string()))
     };
+    if let Ok(size) = terminal.size() {
+        app.set_screen(size.width, size.height);
+    }
     draw(terminal, app)?;
     for event in events {
         let event = event?;

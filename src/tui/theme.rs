@@ -128,6 +128,17 @@ impl Theme {
         self.shape(Color::LightGreen)
     }
 
+    /// The colour of design-map band `k` (0 the smallest values to 3), beside its shade
+    /// character.
+    pub fn band(self, k: usize) -> Color {
+        self.shape(match k {
+            0 => Color::Blue,
+            1 => Color::Cyan,
+            2 => Color::Green,
+            _ => Color::Yellow,
+        })
+    }
+
     /// A style with only the colour `c` (or nothing without colour).
     pub fn color_style(self, c: Color) -> Style {
         if self.color && c != Color::Reset {

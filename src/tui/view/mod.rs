@@ -15,11 +15,15 @@
 //! │ message line                                                                      │
 //! └ key hints ────────────────────────────────────────────────────────────────────────┘
 //! ```
+//!
+//! `v` gives the whole right-hand column to the design map ([`map`]) instead of the chart and
+//! the Pareto picker.
 
 mod chart;
 mod checks;
 mod design;
 mod help;
+pub mod map;
 mod pareto;
 mod too_small;
 
@@ -28,7 +32,7 @@ use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Borders, Clear, Paragraph, Wrap};
 
-use super::app::{Action, App, Mode};
+use super::app::{Action, App, BodyView, Mode};
 use super::keys;
 use super::theme::Theme;
 
@@ -59,17 +63,23 @@ pub fn render(frame: &mut Frame, app: &App) {
         Layout::horizontal([Constraint::Length(LEFT_WIDTH), Constraint::Min(0)]).areas(body);
     let [design_area, checks_area] =
         Layout::vertical([Constraint::Length(8), Constraint::Min(0)]).areas(left);
-    let pareto_rows = if app.pareto.is_some() {
-        (body.height * 2 / 5).max(9)
-    } else {
-        4
-    };
-    let [chart_area, pareto_area] =
-        Layout::vertical([Constraint::Min(0), Constraint::Length(pareto_rows)]).areas(right);
     design::render(frame, design_area, app, theme);
     checks::render(frame, checks_area, app, theme);
-    chart::render(frame, chart_area, app, theme);
-    pareto::render(frame, pareto_area, app, theme);
+    match app.view {
+        BodyView::Charts => {
+            let pareto_rows = if app.pareto.is_some() {
+                (body.height * 2 / 5).max(9)
+            } else {
+                4
+            };
+            let [chart_area, pareto_area] =
+                Layout::vertical([Constraint::Min(0), Constraint::Length(pareto_rows)])
+                    .areas(right);
+            chart::render(frame, chart_area, app, theme);
+            pareto::render(frame, pareto_area, app, theme);
+        }
+        BodyView::Map => map::render(frame, right, app, theme),
+    }
     render_status(frame, status, app, theme);
     render_hints(frame, hints, app, theme);
     match &app.mode {
