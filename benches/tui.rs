@@ -2,7 +2,9 @@
 //!
 //! `keystroke_120x40`: one design change (recompute the assessment and the descent series) and
 //! one 120×40 frame rendered; target < 2 ms. `keystroke_map_120x40`: the same with the design
-//! map shown (its sweep redone at the panel's resolution). `startup_to_first_frame`: load the embedded
+//! map shown (its sweep redone at the panel's resolution). `keystroke_seawater_*`: on the
+//! sea-water mission (TEOS-10 column, current, uncertainties), where a keystroke also plans the
+//! whole dive and runs the per-keystroke Monte Carlo, with the charts or the whole-dive view. `startup_to_first_frame`: load the embedded
 //! mission, its dive log and its shipped Pareto set, draw the first 80×24 frame; target
 //! < 100 ms. `recompute_pareto_set_for_new_depth`: the `r` key after a depth change (a full
 //! NSGA-II run with the mission's settings).
@@ -55,6 +57,42 @@ fn bench(c: &mut Criterion) {
             map_app.update(Action::Adjust(dir, Step::Normal));
             terminal
                 .draw(|f| view::render(f, black_box(&map_app)))
+                .expect("draw");
+        });
+    });
+
+    // The whole dive on the sea-water mission: TEOS-10 column, current, uncertainties, so a
+    // keystroke also plans the dive and runs the Monte Carlo (KEYSTROKE_SAMPLES samples) for
+    // the band and the failure probabilities; drawn with the whole-dive view, then with the
+    // charts (band on the descent curve).
+    let seawater = TuiArgs {
+        mission: Some(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("missions/western-pacific-2021-seawater.toml"),
+        ),
+        no_color: true,
+        ..TuiArgs::default()
+    };
+    let mut dive_app = build_app(&seawater).expect("sea-water mission");
+    assert!(matches!(dive_app.derived.monte_carlo, Some(Ok(_))));
+    dive_app.field = Field::Ballast;
+    c.bench_function("keystroke_seawater_charts_120x40", |b| {
+        b.iter(|| {
+            dir = -dir;
+            dive_app.update(Action::Adjust(dir, Step::Normal));
+            terminal
+                .draw(|f| view::render(f, black_box(&dive_app)))
+                .expect("draw");
+        });
+    });
+    dive_app.update(Action::CycleView);
+    dive_app.update(Action::CycleView);
+    c.bench_function("keystroke_seawater_dive_view_120x40", |b| {
+        b.iter(|| {
+            dir = -dir;
+            dive_app.update(Action::Adjust(dir, Step::Normal));
+            terminal
+                .draw(|f| view::render(f, black_box(&dive_app)))
                 .expect("draw");
         });
     });

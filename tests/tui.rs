@@ -448,7 +448,9 @@ fn ctrl_c_quits_and_asks_once_when_unsaved() {
 
 #[test]
 fn no_panic_at_any_small_size() {
-    let states: [fn() -> Vec<io::Result<Event>>; 8] = [
+    let states: [fn() -> Vec<io::Result<Event>>; 10] = [
+        || chars("vv"),
+        || chars("e"),
         Vec::new,
         || chars("?"),
         || vec![key(KeyCode::Enter)],
@@ -559,6 +561,11 @@ fn m_switches_to_the_calibrated_model_and_back() {
     let t_check_paper = a.derived.assessment.checks[1].value.expect("time");
     let rms_paper = a.derived.log_rms_m[0];
     assert!((rms_paper - 826.4).abs() < 1.0, "paper RMS {rms_paper}");
+    let compare = lander::calibrate::log_rms_m(&a.mission, &a.mission.design, 5133.0, &a.logs[0]);
+    assert!(
+        (rms_paper - compare).abs() < 0.1,
+        "`lander compare`'s {compare}"
+    );
 
     let screen = text(&drive(&mut a, 80, 24, chars("m")));
     let (title, t_cal) = title_and_landing(&a, &screen);
@@ -700,7 +707,12 @@ fn snapshot_design_map_80x24() {
     assert!(screen.contains("Map: subsidence mm"), "{screen}");
     insta::assert_snapshot!("design_map_subsidence_80x24", screen);
     let screen = text(&drive(&mut a, 80, 24, chars("v")));
-    assert!(screen.contains("Depth vs time"), "v goes back: {screen}");
+    assert!(
+        screen.contains("Whole dive"),
+        "v goes on to the dive: {screen}"
+    );
+    let screen = text(&drive(&mut a, 80, 24, chars("v")));
+    assert!(screen.contains("Depth vs time"), "and back: {screen}");
 }
 
 #[test]
@@ -802,6 +814,190 @@ fn tab_in_the_map_view_keeps_the_design_pane() {
     ));
     assert_eq!(a.focus, lander::tui::app::Pane::Design);
     assert!(screen.contains("v shows it again"), "{screen}");
+}
+
+/// The planner on the shipped sea-water mission (TEOS-10 water, a current, uncertainties and a
+/// planned bottom time), without colour.
+fn seawater_app() -> App {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("missions/western-pacific-2021-seawater.toml");
+    let args = TuiArgs {
+        mission: Some(path),
+        no_color: true,
+        ..TuiArgs::default()
+    };
+    build_app(&args).expect("the sea-water mission loads")
+}
+
+#[test]
+fn snapshot_whole_dive_with_every_table_80x24() {
+    let mut a = seawater_app();
+    let screen = text(&drive(&mut a, 80, 24, vec![]));
+    let mc = a
+        .derived
+        .monte_carlo
+        .clone()
+        .expect("declared")
+        .expect("runs");
+    assert_eq!(mc.samples, lander::tui::app::KEYSTROKE_SAMPLES);
+    // The failure probabilities beside the checks, the whole dive under them.
+    let p = mc.failure_probability;
+    assert!(
+        screen.contains(&format!(
+            "descent time P(fail) {:>5.1}%",
+            p.descent_time * 100.0
+        )),
+        "{screen}"
+    );
+    assert!(screen.contains("rises        P(fail)"), "{screen}");
+    let plan = &a.derived.plan;
+    let up = plan.ascent.time_h.expect("rises");
+    assert!(screen.contains(&format!("{up:.2} h up")), "{screen}");
+    let landing_h = a.derived.descent.outcome.landing_time_s().expect("lands") / 3600.0;
+    let surfaces = plan.surfacing_time_h(Some(landing_h)).expect("planned");
+    assert!(
+        (surfaces - (landing_h + 2.0 + up)).abs() < 1e-9,
+        "landing + the mission's 2 h on the seabed + the ascent"
+    );
+    assert!(
+        screen.contains(&format!("surfaces {surfaces:.2} h after the drop")),
+        "{screen}"
+    );
+    let drift = plan.drift.expect("a current profile");
+    assert!(
+        screen.contains(&format!("lands {:.0} m toward", drift.landing.distance_m())),
+        "{screen}"
+    );
+    // The band around the descent curve.
+    assert!(
+        !a.derived.band.0.is_empty() && screen.contains("p5–p95"),
+        "{screen}"
+    );
+    for (lo, hi) in a.derived.band.0.iter().zip(&a.derived.band.1) {
+        assert!(lo.0 <= hi.0 && lo.1 == hi.1, "{lo:?} {hi:?}");
+    }
+    // The RMS is of the curve drawn: through the sea-water column the model is slower still.
+    assert!(a.derived.log_rms_m[0] > 900.0, "{}", a.derived.log_rms_m[0]);
+    insta::assert_snapshot!("seawater_main_80x24", screen);
+
+    let screen = text(&drive(&mut a, 80, 24, chars("vv")));
+    assert_eq!(a.view, BodyView::Dive);
+    for want in [
+        "Whole dive",
+        "bottom   2.00 h on the seabed (planned)",
+        "Monte Carlo, 500 samples: p5 / p50 / p95",
+        "D drop L land S surface",
+    ] {
+        assert!(screen.contains(want), "{want:?} missing:\n{screen}");
+    }
+    // The plan view under the figures: the drop, landing and surfacing points.
+    let plan_rows: Vec<String> = screen
+        .lines()
+        .skip(12)
+        .map(|l| l.chars().skip(37).collect::<String>())
+        .filter(|l| !l.contains("D drop"))
+        .collect();
+    for point in ['D', 'L', 'S'] {
+        assert!(
+            plan_rows.iter().any(|l| l.contains(point)),
+            "{point} missing from the plan view:\n{screen}"
+        );
+    }
+    insta::assert_snapshot!("whole_dive_seawater_80x24", screen);
+}
+
+#[test]
+fn snapshot_whole_dive_without_the_optional_tables() {
+    let mut a = app();
+    let screen = text(&drive(&mut a, 80, 24, chars("vv")));
+    assert!(a.derived.monte_carlo.is_none() && a.derived.plan.drift.is_none());
+    for want in [
+        "surfaces none: no bottom time planned",
+        "drift    none: no [current] profile",
+        "uncert.  none: no [uncertainty] table",
+        "surfacing: no bottom time planned",
+        "drift: no current in the mission",
+    ] {
+        assert!(screen.contains(want), "{want:?} missing:\n{screen}");
+    }
+    assert!(
+        !screen.contains("P(fail)"),
+        "no made-up probabilities:\n{screen}"
+    );
+    insta::assert_snapshot!("whole_dive_embedded_80x24", screen);
+}
+
+/// Keys that clear a prompt's `n` characters.
+fn backspaces(n: usize) -> Vec<io::Result<Event>> {
+    (0..n).map(|_| key(KeyCode::Backspace)).collect()
+}
+
+#[test]
+fn e_writes_the_pre_dive_sheet_of_the_design_shown() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("sheet.html");
+    let mut a = app();
+    // Spheres 5 → 4, ballast 392 → 402 kg, then the calibrated model.
+    let screen = text(&drive(&mut a, 80, 24, chars("jhjLme")));
+    let default = a.default_sheet_path().display().to_string();
+    assert_eq!(default, "pre-dive-western-pacific-2021.html");
+    assert!(screen.contains("Write the pre-dive sheet"), "{screen}");
+    assert!(screen.contains(&format!("Path {default}_")), "{screen}");
+    let mut keys = backspaces(default.len());
+    keys.extend(chars(&path.display().to_string()));
+    keys.push(key(KeyCode::Enter));
+    let screen = text(&drive(&mut a, 80, 24, keys));
+    assert_eq!(a.mode, Mode::Normal, "{screen}");
+    assert!(screen.contains("wrote the pre-dive sheet to"), "{screen}");
+    let page = std::fs::read_to_string(&path).expect("written");
+    assert!(page.starts_with("<!DOCTYPE html>"), "{}", &page[..40]);
+    assert!(page.contains("Ballast (weight stack)") && page.contains("402.0 kg"));
+    assert!(page.contains("planned 4)"), "spheres on the checklist");
+    // The figures of the calibrated model for this design.
+    let t = a.derived.descent.outcome.landing_time_s().expect("lands") / 3600.0;
+    let steady = a.derived.assessment.steady.descent_time_h.expect("sinks");
+    assert!(
+        page.contains(&format!("{steady:.2} h")),
+        "steady time {steady:.2}"
+    );
+    let paper = physics::steady(&a.mission, &a.mission.design, 5133.0)
+        .descent_time_h
+        .expect("sinks");
+    assert!(
+        steady < paper - 0.3,
+        "the calibrated model's, not the paper's"
+    );
+    assert!((t - steady).abs() < 0.05);
+    // Asked before overwriting; a missing folder is refused and nothing is written.
+    let mut keys = chars("e");
+    keys.extend(backspaces(default.len()));
+    keys.extend(chars(&path.display().to_string()));
+    keys.push(key(KeyCode::Enter));
+    let screen = text(&drive(&mut a, 80, 24, keys));
+    assert!(screen.contains("exists: Enter again"), "{screen}");
+    let mut keys = backspaces(path.display().to_string().len());
+    let missing = dir.path().join("no-such-folder/sheet.html");
+    keys.extend(chars(&missing.display().to_string()));
+    keys.push(key(KeyCode::Enter));
+    let screen = text(&drive(&mut a, 80, 24, keys));
+    assert!(screen.contains("does not exist"), "{screen}");
+    assert!(!missing.exists());
+    drive(&mut a, 80, 24, vec![key(KeyCode::Esc)]);
+    assert_eq!(a.mode, Mode::Normal);
+}
+
+#[test]
+fn e_is_the_sheet_and_enter_still_types_a_value() {
+    let mut a = app();
+    drive(&mut a, 80, 24, chars("e"));
+    assert!(matches!(a.mode, Mode::SheetPath { .. }), "{:?}", a.mode);
+    drive(&mut a, 80, 24, vec![key(KeyCode::Esc), key(KeyCode::Enter)]);
+    assert!(matches!(a.mode, Mode::EditValue { .. }), "{:?}", a.mode);
+    // Beside a mission file, the sheet goes into its folder.
+    let b = seawater_app();
+    let want = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("missions/pre-dive-western-pacific-2021-sea-water.html");
+    assert_eq!(b.default_sheet_path(), want);
 }
 
 #[test]

@@ -16,6 +16,13 @@ use crate::physics::{self, Assessment, Descent};
 
 /// Points wanted in the descent series (the sample interval is chosen to give about this many).
 pub const SERIES_POINTS: f64 = 300.0;
+/// Monte Carlo samples per keystroke (the band and the failure probabilities), when the
+/// mission declares uncertainties. The pre-dive sheet uses [`SHEET_SAMPLES`].
+pub const KEYSTROKE_SAMPLES: usize = 500;
+/// Monte Carlo samples on the pre-dive sheet (as `lander report`'s default).
+pub const SHEET_SAMPLES: usize = 10_000;
+/// Seed of every Monte Carlo the planner runs (as `lander report`'s default).
+pub const MONTE_CARLO_SEED: u64 = 1;
 
 /// One of the four values in the design pane.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -137,6 +144,8 @@ pub enum BodyView {
     Charts,
     /// The design map: a heat map over ballast × plate area (paper Figure 5).
     Map,
+    /// The whole dive: ascent, surfacing, drift with a plan view, the Monte Carlo.
+    Dive,
 }
 
 /// What the design map shades (`t` toggles).
@@ -345,6 +354,15 @@ pub enum Mode {
         /// Why the last submitted value was refused.
         error: Option<String>,
     },
+    /// Typing the path to write the pre-dive sheet to.
+    SheetPath {
+        /// What has been typed (starts with the default path).
+        input: String,
+        /// Why the last submitted path was refused, or the overwrite question.
+        error: Option<String>,
+        /// The typed path exists and Enter was pressed once: a second Enter overwrites it.
+        overwrite_armed: bool,
+    },
     /// Typing the path to save to.
     SavePath {
         /// What has been typed.
@@ -391,8 +409,10 @@ pub enum Action {
     CycleChart,
     /// Switch the model between the mission's coefficients and the calibrated (or paper's) set.
     ToggleModel,
-    /// Cycle the right-hand view: charts and Pareto, design map.
+    /// Cycle the right-hand view: charts and Pareto, design map, whole dive.
     CycleView,
+    /// Write the pre-dive sheet for the current design (asks for the path).
+    WriteSheet,
     /// Toggle what the design map shades: descent time or subsidence.
     ToggleMapQuantity,
     /// Recompute the Pareto set for the current depth (NSGA-II with the mission's settings).
@@ -454,6 +474,9 @@ pub struct ParetoSet {
     pub model: ModelChoice,
 }
 
+/// Chart points: (t min, value).
+pub type Series = Vec<(f64, f64)>;
+
 /// Everything the screen shows, derived from the mission in [`App::recompute`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Derived {
@@ -476,8 +499,18 @@ pub struct Derived {
     pub log_rms_m: Vec<f64>,
     /// The model in use, as the title names it (`paper`, `calibrated (drag ×0.45)`).
     pub model_label: String,
+    /// The coefficients everything here was computed with.
+    pub coefficients: Coefficients,
     /// The design map when it is shown (or why it cannot be made).
     pub map: Option<Result<DesignMap, String>>,
+    /// The whole dive: ascent, surfacing (with the mission's planned bottom time), drift.
+    pub plan: crate::plan::DivePlan,
+    /// The Monte Carlo over the mission's declared uncertainties ([`KEYSTROKE_SAMPLES`]
+    /// samples); `None` when the mission declares none.
+    pub monte_carlo: Option<Result<crate::montecarlo::MonteCarlo, String>>,
+    /// The Monte Carlo's arrival-time band around the descent curve: (t min, −depth m) of the
+    /// 5th and of the 95th percentile at each band depth.
+    pub band: (Series, Series),
     /// Time axis end, min (covers the model and the logs).
     pub t_max_min: f64,
     /// Velocity axis end, m/s.
@@ -590,7 +623,7 @@ impl App {
             &logs,
             None,
             saved,
-            saved,
+            Self::log_rms(&mission, &logs, saved),
             (ModelChoice::Mission, Coefficients::of(&mission)),
             None,
         );
@@ -694,7 +727,9 @@ impl App {
                 Pane::Pareto => Scope::Pareto,
             },
             Mode::Help => Scope::Help,
-            Mode::EditValue { .. } | Mode::SavePath { .. } => Scope::Prompt,
+            Mode::EditValue { .. } | Mode::SavePath { .. } | Mode::SheetPath { .. } => {
+                Scope::Prompt
+            }
             Mode::ConfirmQuit => Scope::Confirm,
         }
     }
@@ -704,12 +739,19 @@ impl App {
     pub fn recompute(&mut self) {
         self.model_mission.design = self.mission.design;
         self.model_mission.site.depth_m = self.mission.site.depth_m;
+        // The logged dive's RMS changes only with the model: kept from the last recompute
+        // unless the model was switched.
+        let log_rms_m = if self.derived.coefficients == self.coefficients {
+            std::mem::take(&mut self.derived.log_rms_m)
+        } else {
+            Self::log_rms(&self.model_mission, &self.logs, self.logged)
+        };
         self.derived = Self::derive(
             &self.model_mission,
             &self.logs,
             self.pareto.as_ref(),
             self.saved,
-            self.logged,
+            log_rms_m,
             (self.model, self.coefficients),
             (self.view == BodyView::Map).then(|| {
                 (
@@ -731,6 +773,26 @@ impl App {
         }
     }
 
+    /// Per dive log, the RMS depth error at its fixes of `mission`'s model for the logged dive
+    /// (`logged` design and depth), m. Simulated through the mission's water column (as the
+    /// curve is), so the figure belongs to the model drawn; for the paper's water it is
+    /// `calibrate::log_rms_m`'s.
+    fn log_rms(mission: &Mission, logs: &[DiveLog], logged: (Design, f64)) -> Vec<f64> {
+        if logs.is_empty() {
+            return Vec::new();
+        }
+        use crate::calibrate::compare::{MODEL_SAMPLE_INTERVAL_S, depth_at_m, rms};
+        let flown = physics::simulate(mission, &logged.0, logged.1, MODEL_SAMPLE_INTERVAL_S);
+        logs.iter()
+            .map(|log| {
+                rms(log
+                    .points
+                    .iter()
+                    .map(|p| depth_at_m(&flown.samples, p.t_s) - p.depth_m))
+            })
+            .collect()
+    }
+
     /// Everything shown, from `mission` (the file's mission with the chosen model's
     /// coefficients).
     fn derive(
@@ -738,7 +800,7 @@ impl App {
         logs: &[DiveLog],
         pareto: Option<&ParetoSet>,
         saved: (Design, f64),
-        logged: (Design, f64),
+        log_rms_m: Vec<f64>,
         (model, coefficients): (ModelChoice, Coefficients),
         map: Option<(MapQuantity, (usize, usize))>,
     ) -> Derived {
@@ -774,13 +836,38 @@ impl App {
                 )
             }));
         }
-        let log_rms_m = logs
-            .iter()
-            .map(|log| crate::calibrate::log_rms_m(mission, &logged.0, logged.1, log))
-            .collect();
+        let plan = crate::plan::plan(mission, &design, depth_m, None);
+        let monte_carlo = (!mission.uncertainty.is_zero()).then(|| {
+            crate::montecarlo::run(
+                mission,
+                &design,
+                depth_m,
+                &crate::montecarlo::Options {
+                    samples: KEYSTROKE_SAMPLES,
+                    seed: MONTE_CARLO_SEED,
+                    threads: 0,
+                },
+            )
+            .map_err(|e| e.to_string())
+        });
+        let band = match &monte_carlo {
+            Some(Ok(mc)) => mc
+                .band
+                .iter()
+                .filter(|b| b.time_s.p95.is_finite())
+                .map(|b| {
+                    (
+                        (b.time_s.p5 / 60.0, -b.depth_m),
+                        (b.time_s.p95 / 60.0, -b.depth_m),
+                    )
+                })
+                .unzip(),
+            _ => (Vec::new(), Vec::new()),
+        };
         let t_end = depth_series
             .iter()
             .chain(&log_depth)
+            .chain(&band.1)
             .map(|p| p.0)
             .fold(0.0_f64, f64::max);
         let t_max_min = if t_end > 0.0 { t_end * 1.05 } else { 1.0 };
@@ -867,7 +954,11 @@ impl App {
             log_velocity,
             log_rms_m,
             model_label: coefficients.label(),
+            coefficients,
             map: map.map(|(quantity, dims)| DesignMap::new(mission, pareto, quantity, dims)),
+            plan,
+            monte_carlo,
+            band,
             t_max_min,
             v_max_m_s,
             flags,
@@ -1029,9 +1120,9 @@ impl App {
                     Mode::Help
                 };
             }
-            Action::FocusNext | Action::FocusPrev if self.view == BodyView::Map => {
+            Action::FocusNext | Action::FocusPrev if self.view != BodyView::Charts => {
                 self.focus = Pane::Design;
-                self.info("the Pareto pane is under the map: v shows it again");
+                self.info("the Pareto pane is hidden in this view: v shows it again");
             }
             Action::FocusNext | Action::FocusPrev => {
                 self.focus = match self.focus {
@@ -1082,9 +1173,10 @@ impl App {
             Action::CycleView => {
                 self.view = match self.view {
                     BodyView::Charts => BodyView::Map,
-                    BodyView::Map => BodyView::Charts,
+                    BodyView::Map => BodyView::Dive,
+                    BodyView::Dive => BodyView::Charts,
                 };
-                if self.view == BodyView::Map {
+                if self.view != BodyView::Charts {
                     self.focus = Pane::Design;
                 }
                 self.recompute();
@@ -1102,6 +1194,13 @@ impl App {
                     ));
                 }
             }
+            Action::WriteSheet => {
+                self.mode = Mode::SheetPath {
+                    input: self.default_sheet_path().display().to_string(),
+                    error: None,
+                    overwrite_armed: false,
+                };
+            }
             Action::Save => self.save(false),
             Action::SaveAs => self.ask_path(false),
             Action::Input(c) => match &mut self.mode {
@@ -1114,6 +1213,11 @@ impl App {
                     error,
                     overwrite_armed,
                     ..
+                }
+                | Mode::SheetPath {
+                    input,
+                    error,
+                    overwrite_armed,
                 } => {
                     input.push(c);
                     *error = None;
@@ -1131,6 +1235,11 @@ impl App {
                     error,
                     overwrite_armed,
                     ..
+                }
+                | Mode::SheetPath {
+                    input,
+                    error,
+                    overwrite_armed,
                 } => {
                     input.pop();
                     *error = None;
@@ -1239,6 +1348,11 @@ impl App {
 
     fn submit(&mut self) {
         match self.mode.clone() {
+            Mode::SheetPath {
+                input,
+                overwrite_armed,
+                ..
+            } => self.submit_sheet(input, overwrite_armed),
             Mode::EditValue { field, input, .. } => {
                 if input.trim().is_empty() {
                     self.mode = Mode::Normal;
@@ -1315,6 +1429,115 @@ impl App {
                 }
             }
             _ => {}
+        }
+    }
+
+    /// Where `e` offers to write the sheet: `pre-dive-<mission>.html` beside the mission file,
+    /// or in the current folder for the embedded default.
+    pub fn default_sheet_path(&self) -> PathBuf {
+        let slug: String = self
+            .mission
+            .name
+            .chars()
+            .map(|c| {
+                if c.is_ascii_alphanumeric() {
+                    c.to_ascii_lowercase()
+                } else {
+                    '-'
+                }
+            })
+            .collect();
+        let slug = slug
+            .split('-')
+            .filter(|p| !p.is_empty())
+            .collect::<Vec<_>>()
+            .join("-");
+        let name = format!(
+            "pre-dive-{}.html",
+            if slug.is_empty() { "mission" } else { &slug }
+        );
+        match self.source.path.as_deref().and_then(Path::parent) {
+            Some(dir) if !dir.as_os_str().is_empty() => dir.join(name),
+            _ => PathBuf::from(name),
+        }
+    }
+
+    /// The pre-dive sheet for the current design, depth and model, as HTML: the mission's
+    /// planned bottom time, and a Monte Carlo of [`SHEET_SAMPLES`] when it declares
+    /// uncertainties.
+    pub fn sheet_html(&self) -> Result<String, String> {
+        let options =
+            (!self.model_mission.uncertainty.is_zero()).then_some(crate::montecarlo::Options {
+                samples: SHEET_SAMPLES,
+                seed: MONTE_CARLO_SEED,
+                threads: 0,
+            });
+        let sheet = crate::report::prepare(
+            &self.model_mission,
+            &self.source.display_name(),
+            &self.mission.design,
+            self.mission.site.depth_m,
+            None,
+            options.as_ref(),
+        )
+        .map_err(|e| e.to_string())?;
+        Ok(crate::report::render(
+            &sheet,
+            crate::report::SheetFormat::Html,
+        ))
+    }
+
+    fn submit_sheet(&mut self, input: String, overwrite_armed: bool) {
+        let typed = input.trim().to_string();
+        let refuse = |app: &mut App, e: String, armed: bool| {
+            app.mode = Mode::SheetPath {
+                input: input.clone(),
+                error: Some(e),
+                overwrite_armed: armed,
+            };
+        };
+        if typed.is_empty() {
+            refuse(self, "type a file path, e.g. pre-dive.html".into(), false);
+            return;
+        }
+        let path = PathBuf::from(&typed);
+        let dir = match path.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        if !dir.is_dir() {
+            refuse(
+                self,
+                format!("folder {} does not exist", dir.display()),
+                false,
+            );
+            return;
+        }
+        if path.is_dir() {
+            refuse(
+                self,
+                format!("{typed} is a folder: give a file name"),
+                false,
+            );
+            return;
+        }
+        if path.exists() && !overwrite_armed {
+            refuse(
+                self,
+                format!("{typed} exists: Enter again to overwrite it, or edit the path"),
+                true,
+            );
+            return;
+        }
+        match self
+            .sheet_html()
+            .and_then(|page| write_atomic(&path, page.as_bytes()))
+        {
+            Ok(()) => {
+                self.mode = Mode::Normal;
+                self.info(format!("wrote the pre-dive sheet to {typed}"));
+            }
+            Err(e) => refuse(self, format!("not written: {e}"), false),
         }
     }
 

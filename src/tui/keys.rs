@@ -175,8 +175,8 @@ pub const BINDINGS: &[Binding] = &[
         hint: None,
     },
     Binding {
-        keys: &[(plain(K::Enter), A::StartEdit), (ch('e'), A::StartEdit)],
-        label: "Enter e",
+        keys: &[(plain(K::Enter), A::StartEdit)],
+        label: "Enter",
         hint_keys: "Enter",
         scope: Scope::Design,
         help: "type an exact value",
@@ -250,6 +250,14 @@ pub const BINDINGS: &[Binding] = &[
         hint: None,
     },
     Binding {
+        keys: &[(ch('e'), A::WriteSheet)],
+        label: "e",
+        hint_keys: "e",
+        scope: Scope::Main,
+        help: "write pre-dive sheet",
+        hint: Some("sheet"),
+    },
+    Binding {
         keys: &[(ch('r'), A::RecomputePareto)],
         label: "r",
         hint_keys: "",
@@ -278,8 +286,8 @@ pub const BINDINGS: &[Binding] = &[
         label: "v",
         hint_keys: "v",
         scope: Scope::Main,
-        help: "view: charts / map",
-        hint: Some("map"),
+        help: "view: charts/map/dive",
+        hint: Some("view"),
     },
     Binding {
         keys: &[(ch('t'), A::ToggleMapQuantity)],

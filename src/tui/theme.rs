@@ -128,6 +128,11 @@ impl Theme {
         self.shape(Color::LightGreen)
     }
 
+    /// The Monte Carlo's p5–p95 band around the descent curve.
+    pub fn band_line(self) -> Color {
+        self.shape(Color::Gray)
+    }
+
     /// The colour of design-map band `k` (0 the smallest values to 3), beside its shade
     /// character.
     pub fn band(self, k: usize) -> Color {

@@ -12,6 +12,9 @@ use crate::physics::Outcome;
 use crate::tui::app::{App, ChartMode};
 use crate::tui::theme::Theme;
 
+/// How the Monte Carlo band is named in the legend (its points are drawn as dots).
+pub const BAND_SYMBOL: &str = "⠒";
+
 /// The marker for dive-log fixes: a dot, or a block when the curves are drawn with dots.
 fn log_marker(curve: Marker) -> Marker {
     if curve == Marker::Dot {
@@ -57,7 +60,15 @@ fn legend<'a>(app: &App, theme: Theme, what: &str) -> Vec<Span<'a>> {
         " ── model ".to_string(),
         theme.color_style(theme.model()),
     )];
+    let band = !app.derived.band.0.is_empty();
+    if band && what == "dive log" {
+        spans.push(Span::styled(
+            format!("{BAND_SYMBOL} p5–p95 "),
+            theme.color_style(theme.band_line()),
+        ));
+    }
     if !app.derived.log_depth.is_empty() {
+        let what = if band { "log" } else { what };
         spans.push(Span::styled(
             format!("{} {what} ", log_symbol(app.options.marker)),
             theme.color_style(theme.log()),
@@ -106,6 +117,16 @@ fn depth(frame: &mut Frame, area: Rect, app: &App, theme: Theme) {
                 .marker(app.options.marker)
                 .style(theme.color_style(theme.mark()))
                 .data(l),
+        );
+    }
+    // The band first: a later dataset covers an earlier one cell by cell.
+    for edge in [&d.band.0, &d.band.1] {
+        sets.push(
+            Dataset::default()
+                .graph_type(GraphType::Scatter)
+                .marker(app.options.marker)
+                .style(theme.color_style(theme.band_line()))
+                .data(edge),
         );
     }
     sets.push(

@@ -40,6 +40,55 @@ pub fn check_lines(c: &Check) -> (String, String) {
     )
 }
 
+/// The head line of a check with the Monte Carlo's probability that it fails, in the pane's
+/// 34 columns: `✓ PASS descent time  P(fail)  3.1%`.
+pub fn check_head_with_probability(c: &Check, p_fail: f64) -> String {
+    let (symbol, word) = if c.pass {
+        (theme::PASS_SYMBOL, "PASS")
+    } else {
+        (theme::FAIL_SYMBOL, "FAIL")
+    };
+    let name = match c.kind {
+        CheckKind::Sinks => "sinks",
+        CheckKind::DescentTime => "descent time",
+        CheckKind::Subsidence => "subsidence",
+    };
+    format!("{symbol} {word} {name:<13}P(fail) {:>5.1}%", p_fail * 100.0)
+}
+
+/// The whole dive in three lines: ascent, surfacing, drift; what is missing said in words.
+pub fn dive_lines(app: &App) -> Vec<String> {
+    let d = &app.derived;
+    let plan = &d.plan;
+    let lands = d.descent.outcome.landing_time_s().is_some();
+    let ascent = match (plan.ascent.velocity_m_s, plan.ascent.time_h) {
+        _ if !lands => "ascent: none, it never lands".to_string(),
+        (Some(v), Some(t)) => format!("ascent {v:.3} m/s, {t:.2} h up"),
+        _ => format!(
+            "ascent: does not rise (lift {:.1} kg)",
+            plan.ascent.min_lift_kg
+        ),
+    };
+    let landing_h = d.descent.outcome.landing_time_s().map(|t| t / 3600.0);
+    let surfacing = match (plan.release_after_h, plan.surfacing_time_h(landing_h)) {
+        (_, Some(t)) => format!("surfaces {t:.2} h after the drop"),
+        (None, _) => "surfacing: no bottom time planned".to_string(),
+        (Some(_), None) => "surfacing: never".to_string(),
+    };
+    let drift = match &plan.drift {
+        Some(dr) => format!(
+            "drift: lands {:.0} m toward {:03.0}°",
+            dr.landing.distance_m(),
+            dr.landing.bearing_deg()
+        ),
+        None if app.mission.current.depth_m.is_empty() => {
+            "drift: no current in the mission".to_string()
+        }
+        None => "drift: none, it does not land".to_string(),
+    };
+    vec![ascent, surfacing, drift]
+}
+
 /// The summary: `READY` or `N CHECKS FAIL`.
 pub fn summary(failures: usize) -> String {
     match failures {
@@ -52,9 +101,22 @@ pub fn summary(failures: usize) -> String {
 /// Draws the checks pane into `area`.
 pub fn render(frame: &mut Frame, area: Rect, app: &App, theme: Theme) {
     let a = &app.derived.assessment;
+    let mc = match &app.derived.monte_carlo {
+        Some(Ok(mc)) => Some(mc),
+        _ => None,
+    };
     let mut lines = Vec::new();
     for c in &a.checks {
-        let (head, detail) = check_lines(c);
+        let (mut head, detail) = check_lines(c);
+        if let Some(mc) = mc {
+            let p = &mc.failure_probability;
+            let p_fail = match c.kind {
+                CheckKind::Sinks => p.sinks,
+                CheckKind::DescentTime => p.descent_time,
+                CheckKind::Subsidence => p.subsidence,
+            };
+            head = check_head_with_probability(c, p_fail);
+        }
         let style = if c.pass { theme.pass() } else { theme.fail() };
         lines.push(Line::from(Span::styled(head, style)));
         lines.push(Line::from(Span::raw(detail)));
@@ -70,15 +132,34 @@ pub fn render(frame: &mut Frame, area: Rect, app: &App, theme: Theme) {
     } else {
         theme::FAIL_SYMBOL
     };
+    if let Some(mc) = mc {
+        let p = mc.failure_probability.rises;
+        let rises = app.derived.plan.ascent.rises();
+        let (symbol, word) = if rises {
+            (theme::PASS_SYMBOL, "PASS")
+        } else {
+            (theme::FAIL_SYMBOL, "FAIL")
+        };
+        lines.push(Line::from(Span::styled(
+            format!("{symbol} {word} {:<13}P(fail) {:>5.1}%", "rises", p * 100.0),
+            if rises { theme.pass() } else { theme.fail() },
+        )));
+    }
     lines.push(Line::from(Span::styled(
         format!("{mark} {}", summary(failures)),
         style,
     )));
+
     for note in &app.derived.notes {
         lines.push(Line::from(Span::styled(
             format!("{} {note}", theme::FLAG_SYMBOL),
             theme.warn(),
         )));
+    }
+    // The whole dive after the flags: a flag explains what was just typed, and the whole dive
+    // is also in the dive view (v) when the flags take its rows.
+    for l in dive_lines(app) {
+        lines.push(Line::from(Span::raw(l)));
     }
     let block = super::pane(" Checks ", false, theme);
     frame.render_widget(

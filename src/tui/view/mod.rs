@@ -16,12 +16,14 @@
 //! └ key hints ────────────────────────────────────────────────────────────────────────┘
 //! ```
 //!
-//! `v` gives the whole right-hand column to the design map ([`map`]) instead of the chart and
-//! the Pareto picker.
+//! `v` gives the whole right-hand column to the design map ([`map`]), then to the whole dive
+//! ([`dive`]: ascent, surfacing, drift and its plan view, the Monte Carlo), instead of the
+//! chart and the Pareto picker.
 
 mod chart;
 mod checks;
 mod design;
+pub mod dive;
 mod help;
 pub mod map;
 mod pareto;
@@ -79,13 +81,18 @@ pub fn render(frame: &mut Frame, app: &App) {
             pareto::render(frame, pareto_area, app, theme);
         }
         BodyView::Map => map::render(frame, right, app, theme),
+        BodyView::Dive => dive::render(frame, right, app, theme),
     }
     render_status(frame, status, app, theme);
     render_hints(frame, hints, app, theme);
     match &app.mode {
-        // The overlay may cover the status line too: at 80×24 it needs every row.
-        Mode::Help => help::render(frame, body.union(status), theme),
-        Mode::EditValue { .. } | Mode::SavePath { .. } | Mode::ConfirmQuit => {
+        // The overlay may cover the title and the status line too: at 80×24 it needs every
+        // row but the hints.
+        Mode::Help => help::render(frame, title.union(body).union(status), theme),
+        Mode::EditValue { .. }
+        | Mode::SavePath { .. }
+        | Mode::SheetPath { .. }
+        | Mode::ConfirmQuit => {
             render_prompt(frame, body, app, theme);
         }
         Mode::Normal => {}
@@ -172,13 +179,14 @@ fn render_status(frame: &mut Frame, area: Rect, app: &App, theme: Theme) {
                         .join("; ")
                 ),
             };
-            Line::from(Span::styled(
-                format!(
-                    " {log} · water {} kg/m³",
+            let water = match app.mission.water.model {
+                crate::mission::dive::WaterModel::Constant => format!(
+                    "water {} kg/m³",
                     app.mission.environment.water_density_kg_m3
                 ),
-                theme.dim(),
-            ))
+                crate::mission::dive::WaterModel::Teos10 => "water TEOS-10".to_string(),
+            };
+            Line::from(Span::styled(format!(" {log} · {water}"), theme.dim()))
         }
     };
     frame.render_widget(Paragraph::new(line), area);
@@ -255,6 +263,26 @@ fn render_prompt(frame: &mut Frame, area: Rect, app: &App, theme: Theme) {
             ]));
             lines.push(Line::from(Span::styled(
                 format!("now {} {unit}", app.value_text(*field)),
+                theme.dim(),
+            )));
+            if let Some(e) = error {
+                lines.push(Line::from(Span::styled(
+                    format!("{} {e}", super::theme::FAIL_SYMBOL),
+                    theme.fail(),
+                )));
+            }
+        }
+        Mode::SheetPath { input, error, .. } => {
+            title = " Write the pre-dive sheet (HTML) ".to_string();
+            lines.push(Line::from(vec![
+                Span::raw("Path "),
+                Span::styled(format!("{input}_"), theme.title()),
+            ]));
+            lines.push(Line::from(Span::styled(
+                format!(
+                    "the design shown, model: {}; relative to the folder lander was started in",
+                    app.derived.model_label
+                ),
                 theme.dim(),
             )));
             if let Some(e) = error {
