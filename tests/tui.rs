@@ -597,6 +597,9 @@ fn m_switches_to_the_calibrated_model_and_back() {
         "the set was made with the paper's model"
     );
     assert!(screen.contains("STALE: other model"), "{screen}");
+    let map = text(&drive(&mut a, 80, 24, chars("v")));
+    assert!(map.contains("○ stale set"), "the map says so too:\n{map}");
+    drive(&mut a, 80, 24, chars("vv"));
     assert!(!a.modified(), "switching the model is not an edit");
     insta::assert_snapshot!("calibrated_model_80x24", screen);
 

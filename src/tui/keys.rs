@@ -159,7 +159,7 @@ pub const BINDINGS: &[Binding] = &[
         hint_keys: "HL",
         scope: Scope::Design,
         help: "coarse: 10 steps",
-        hint: Some("×10"),
+        hint: None,
     },
     Binding {
         keys: &[
@@ -242,6 +242,14 @@ pub const BINDINGS: &[Binding] = &[
         hint: Some("save"),
     },
     Binding {
+        keys: &[(ch('v'), A::CycleView)],
+        label: "v",
+        hint_keys: "v",
+        scope: Scope::Main,
+        help: "view: charts/map/dive",
+        hint: Some("view"),
+    },
+    Binding {
         keys: &[(ch('S'), A::SaveAs)],
         label: "S",
         hint_keys: "",
@@ -280,14 +288,6 @@ pub const BINDINGS: &[Binding] = &[
         scope: Scope::Main,
         help: "model: paper/calibrated",
         hint: Some("model"),
-    },
-    Binding {
-        keys: &[(ch('v'), A::CycleView)],
-        label: "v",
-        hint_keys: "v",
-        scope: Scope::Main,
-        help: "view: charts/map/dive",
-        hint: Some("view"),
     },
     Binding {
         keys: &[(ch('t'), A::ToggleMapQuantity)],

@@ -148,8 +148,13 @@ fn depth(frame: &mut Frame, area: Rect, app: &App, theme: Theme) {
         "· {} ",
         outcome_short(&d.descent.outcome)
     )));
+    // The RMS when it fits (the status line has it too).
     if let Some(rms) = d.log_rms_m.first() {
-        title.push(Span::raw(format!("· RMS {rms:.0} m")));
+        let rms = Span::raw(format!("· RMS {rms:.0} m"));
+        let used: usize = title.iter().map(Span::width).sum();
+        if used + rms.width() + 2 <= usize::from(area.width) {
+            title.push(rms);
+        }
     }
     let chart = Chart::new(sets)
         .block(

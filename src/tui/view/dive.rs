@@ -83,12 +83,12 @@ pub fn lines(app: &App, theme: Theme) -> Vec<Line<'static>> {
     let offset = |o: &Offset| format!("{:.0} m toward {:03.0}°", o.distance_m(), o.bearing_deg());
     match &plan.drift {
         Some(dr) => {
-            out.push(row("lands", offset(&dr.landing)));
+            out.push(row("drift", format!("lands {}", offset(&dr.landing))));
             out.push(row(
-                "surfaces",
+                "",
                 match dr.surfacing_from_drop() {
-                    Some(s) => format!("{} from the drop", offset(&s)),
-                    None => "never: it does not rise".to_string(),
+                    Some(s) => format!("surfaces {}", offset(&s)),
+                    None => "surfaces never: it does not rise".to_string(),
                 },
             ));
         }
@@ -134,14 +134,7 @@ pub fn lines(app: &App, theme: Theme) -> Vec<Line<'static>> {
 /// Draws the whole-dive panel into `area`: the figures, then the plan view when there is a
 /// drift to draw.
 pub fn render(frame: &mut Frame, area: Rect, app: &App, theme: Theme) {
-    let block = super::pane(
-        Line::from(vec![
-            Span::styled(" Whole dive ", theme.title()),
-            Span::raw(format!("· model: {} ", app.derived.model_label)),
-        ]),
-        false,
-        theme,
-    );
+    let block = super::pane(Span::styled(" Whole dive ", theme.title()), false, theme);
     let inner = block.inner(area);
     frame.render_widget(block, area);
     let text = lines(app, theme);

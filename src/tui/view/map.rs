@@ -86,7 +86,10 @@ pub fn render(frame: &mut Frame, area: Rect, app: &App, theme: Theme) {
     render_grid(frame, grid, map, theme);
     render_y_labels(frame, y_labels, map, theme);
     render_x_labels(frame, x_labels, map, theme);
-    frame.render_widget(Paragraph::new(legend(map, quantity, theme)), legend_area);
+    frame.render_widget(
+        Paragraph::new(legend(map, quantity, app.derived.pareto_stale, theme)),
+        legend_area,
+    );
 }
 
 /// The symbol and style of cell (`ix`, `iy`).
@@ -186,8 +189,14 @@ fn render_x_labels(frame: &mut Frame, area: Rect, map: &DesignMap, theme: Theme)
     );
 }
 
-/// The legend: the four bands with their ranges, then the symbols.
-pub fn legend(map: &DesignMap, quantity: MapQuantity, theme: Theme) -> Vec<Line<'static>> {
+/// The legend: the four bands with their ranges, then the symbols (the Pareto set called
+/// stale when it was made for another depth or model).
+pub fn legend(
+    map: &DesignMap,
+    quantity: MapQuantity,
+    stale: bool,
+    theme: Theme,
+) -> Vec<Line<'static>> {
     let decimals = match quantity {
         MapQuantity::DescentTime => 2,
         MapQuantity::Subsidence => 1,
@@ -217,7 +226,7 @@ pub fn legend(map: &DesignMap, quantity: MapQuantity, theme: Theme) -> Vec<Line<
             Span::styled(MARK, theme.color_style(theme.current())),
             Span::raw(mark),
             Span::styled(PARETO_CELL, theme.color_style(theme.cursor())),
-            Span::raw(" Pareto"),
+            Span::raw(if stale { " stale set" } else { " Pareto" }),
         ]),
     ]
 }

@@ -279,10 +279,11 @@ fn render_prompt(frame: &mut Frame, area: Rect, app: &App, theme: Theme) {
                 Span::styled(format!("{input}_"), theme.title()),
             ]));
             lines.push(Line::from(Span::styled(
-                format!(
-                    "the design shown, model: {}; relative to the folder lander was started in",
-                    app.derived.model_label
-                ),
+                format!("for the design shown, model: {}", app.derived.model_label),
+                theme.dim(),
+            )));
+            lines.push(Line::from(Span::styled(
+                "a relative path starts in the folder lander was started in",
                 theme.dim(),
             )));
             if let Some(e) = error {
