@@ -230,3 +230,42 @@ pub fn legend(
         ]),
     ]
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mission;
+
+    #[test]
+    fn grid_dims_fill_the_right_column() {
+        // 80×24: 44 columns beside the left panes, less borders and labels; 21 body rows less
+        // borders, the x labels and the legend.
+        assert_eq!(grid_dims(80, 24), (36, 15));
+        assert_eq!(grid_dims(120, 40), (76, 31));
+        assert_eq!(grid_dims(1, 1), (1, 1), "never zero");
+    }
+
+    #[test]
+    fn bands_split_the_feasible_range_in_four() {
+        let m = mission::embedded();
+        let map = DesignMap::new(&m, None, MapQuantity::DescentTime, (30, 9)).expect("map");
+        let feasible: Vec<f64> = map
+            .sweep
+            .cells
+            .iter()
+            .filter(|c| c.failed.none())
+            .filter_map(|c| c.descent_time_h)
+            .collect();
+        let lo = feasible.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = feasible.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        assert_eq!(map.edges[0], lo);
+        assert!((map.edges[4] - hi).abs() < 1e-12);
+        assert_eq!(map.band(lo), 0);
+        assert_eq!(map.band(hi), 3);
+        assert_eq!(map.band((map.edges[1] + map.edges[2]) / 2.0), 1);
+        // The sea-trial design (5, 392 kg, 0.96 m²) is on the map, near 392 kg.
+        let (ix, _) = map.mark.expect("on the map");
+        let x = map.sweep.x.values[ix];
+        assert!((x - 392.0).abs() <= 210.0 / 29.0 / 2.0 + 1e-9, "{x}");
+    }
+}
