@@ -8,7 +8,7 @@ use lander::cli::tui::{MarkerArg, TuiArgs, build_app};
 use lander::mission::{self, Design};
 use lander::optimize::ParetoPoint;
 use lander::physics;
-use lander::tui::app::{ChartMode, Mode};
+use lander::tui::app::{BodyView, ChartMode, Mode};
 use lander::tui::{self, App};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
@@ -448,12 +448,17 @@ fn ctrl_c_quits_and_asks_once_when_unsaved() {
 
 #[test]
 fn no_panic_at_any_small_size() {
-    let states: [fn() -> Vec<io::Result<Event>>; 5] = [
+    let states: [fn() -> Vec<io::Result<Event>>; 10] = [
+        || chars("vv"),
+        || chars("e"),
         Vec::new,
         || chars("?"),
         || vec![key(KeyCode::Enter)],
         || chars("jhq"),
         || chars("cc"),
+        || chars("v"),
+        || chars("vt"),
+        || chars("mv"),
     ];
     let mut sizes: Vec<(u16, u16)> = (1..=30)
         .flat_map(|w| (1..=10).map(move |h| (w, h)))
@@ -534,10 +539,468 @@ fn hint_bar_and_log_overlay_are_shown() {
     let last = screen.lines().last().unwrap_or("");
     assert!(last.contains("? help") && last.contains("q quit"), "{last}");
     assert!(
-        screen.contains("log: sea-trial-2021.csv, 12 fixes, last fix 105 min"),
+        screen.contains("log sea-trial-2021.csv: 12 fixes to 105 min, RMS 826 m"),
         "{screen}"
     );
     assert!(screen.contains("• dive log"), "{screen}");
+}
+
+/// The title's model word and the simulated landing, min, on the screen.
+fn title_and_landing(a: &App, screen: &str) -> (String, f64) {
+    let title = screen.lines().next().unwrap_or("").to_string();
+    let t = a.derived.descent.outcome.landing_time_s().expect("lands") / 60.0;
+    (title, t)
+}
+
+#[test]
+fn m_switches_to_the_calibrated_model_and_back() {
+    let mut a = app();
+    let screen = text(&drive(&mut a, 80, 24, vec![]));
+    let (title, t_paper) = title_and_landing(&a, &screen);
+    assert!(title.ends_with("model: paper"), "{title}");
+    let t_check_paper = a.derived.assessment.checks[1].value.expect("time");
+    let rms_paper = a.derived.log_rms_m[0];
+    assert!((rms_paper - 826.4).abs() < 1.0, "paper RMS {rms_paper}");
+    let compare = lander::calibrate::log_rms_m(&a.mission, &a.mission.design, 5133.0, &a.logs[0]);
+    assert!(
+        (rms_paper - compare).abs() < 0.1,
+        "`lander compare`'s {compare}"
+    );
+
+    let screen = text(&drive(&mut a, 80, 24, chars("m")));
+    let (title, t_cal) = title_and_landing(&a, &screen);
+    assert!(title.ends_with("model: calibrated (drag ×0.45)"), "{title}");
+    // Calibrated on the sea-trial log: the lander lands near the logged ~100 min.
+    assert!(
+        (95.0..110.0).contains(&t_cal),
+        "calibrated landing {t_cal} min"
+    );
+    assert!(t_cal < t_paper - 30.0);
+    assert!(
+        screen.contains(&format!("lands {t_cal:.0} min")),
+        "the chart title follows:\n{screen}"
+    );
+    let t_check_cal = a.derived.assessment.checks[1].value.expect("time");
+    assert!(t_check_cal < t_check_paper);
+    assert!(
+        screen.contains(&format!("{t_check_cal:.2} ≤ 3.00 h")),
+        "the time check follows ({t_check_cal:.2}):\n{screen}"
+    );
+    let rms_cal = a.derived.log_rms_m[0];
+    assert!(rms_cal * 5.0 < rms_paper, "RMS {rms_cal} vs {rms_paper}");
+    assert!(
+        screen.contains(&format!("log RMS {rms_cal:.0} m (paper: 826 m)")),
+        "both predictions are told:\n{screen}"
+    );
+    assert!(
+        a.derived.pareto_stale,
+        "the set was made with the paper's model"
+    );
+    assert!(screen.contains("STALE: other model"), "{screen}");
+    let map = text(&drive(&mut a, 80, 24, chars("v")));
+    assert!(map.contains("○ stale set"), "the map says so too:\n{map}");
+    drive(&mut a, 80, 24, chars("vv"));
+    assert!(!a.modified(), "switching the model is not an edit");
+    insta::assert_snapshot!("calibrated_model_80x24", screen);
+
+    // `r` makes a set with the calibrated model.
+    drive(&mut a, 80, 24, chars("r"));
+    assert!(!a.derived.pareto_stale);
+    let set = a.pareto.clone().expect("a set for the calibrated model");
+    for p in set.points.iter().take(5) {
+        let s = physics::steady(&a.model_mission, &p.design, 5133.0);
+        assert!((s.descent_time_h.expect("sinks") - p.descent_time_h).abs() < 1e-12);
+    }
+    // The calibrated model follows design edits too; m again gives the paper's back.
+    drive(&mut a, 80, 24, chars("jh"));
+    let t4_cal = a.derived.descent.outcome.landing_time_s().expect("lands");
+    let screen = text(&drive(&mut a, 80, 24, chars("m")));
+    let (title, _) = title_and_landing(&a, &screen);
+    assert!(title.ends_with("model: paper"), "{title}");
+    let t4_paper = a.derived.descent.outcome.landing_time_s().expect("lands");
+    assert!(t4_cal < t4_paper);
+    assert!(
+        (a.derived.log_rms_m[0] - rms_paper).abs() < 1e-9,
+        "as flown"
+    );
+}
+
+#[test]
+fn a_calibrated_mission_switches_to_the_papers_coefficients() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("missions/western-pacific-2021-calibrated.toml");
+    let args = TuiArgs {
+        mission: Some(path),
+        no_color: true,
+        ..TuiArgs::default()
+    };
+    let mut a = build_app(&args).expect("the calibrated mission loads");
+    let screen = text(&drive(&mut a, 80, 24, vec![]));
+    let (title, t_cal) = title_and_landing(&a, &screen);
+    assert!(title.ends_with("model: calibrated (drag ×0.45)"), "{title}");
+    let screen = text(&drive(&mut a, 80, 24, chars("m")));
+    let (title, t_paper) = title_and_landing(&a, &screen);
+    assert!(title.ends_with("model: paper"), "{title}");
+    assert!(t_paper > t_cal + 30.0, "{t_paper} vs {t_cal}");
+    assert_eq!(a.model_mission.drag.scale, 1.0);
+}
+
+#[test]
+fn m_without_a_dive_log_says_why_and_keeps_the_model() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("mission.toml");
+    std::fs::write(&path, mission::load::EMBEDDED_DEFAULT).expect("write");
+    let args = TuiArgs {
+        mission: Some(path),
+        no_color: true,
+        ..TuiArgs::default()
+    };
+    let mut a = build_app(&args).expect("loads");
+    let screen = text(&drive(&mut a, 80, 24, chars("m")));
+    assert!(
+        screen.contains("model not switched: no dive log to calibrate on"),
+        "{screen}"
+    );
+    assert!(
+        screen
+            .lines()
+            .next()
+            .unwrap_or("")
+            .ends_with("model: paper")
+    );
+}
+
+/// Row and column (in characters) of the first `symbol` on the screen.
+fn find(screen: &str, symbol: char) -> Option<(usize, usize)> {
+    screen
+        .lines()
+        .enumerate()
+        .find_map(|(r, l)| l.chars().position(|c| c == symbol).map(|c| (r, c)))
+}
+
+#[test]
+fn snapshot_design_map_80x24() {
+    let mut a = app();
+    let screen = text(&drive(&mut a, 80, 24, chars("v")));
+    assert_eq!(a.view, BodyView::Map);
+    assert!(
+        screen.contains("Map: descent time h · 5 spheres"),
+        "{screen}"
+    );
+    for legend in [
+        "░ ",
+        "▒ ",
+        "▓ ",
+        "█ ",
+        "✗ fails a check",
+        "◆ this design",
+        "○ Pareto",
+    ] {
+        assert!(screen.contains(legend), "{legend:?} missing:\n{screen}");
+    }
+    assert!(
+        screen.contains("370 kg") && screen.contains("580 kg"),
+        "{screen}"
+    );
+    // The checks stay in view beside the map.
+    assert!(screen.contains("READY"), "{screen}");
+    insta::assert_snapshot!("design_map_80x24", screen);
+
+    let screen = text(&drive(&mut a, 80, 24, chars("t")));
+    assert!(screen.contains("Map: subsidence mm"), "{screen}");
+    insta::assert_snapshot!("design_map_subsidence_80x24", screen);
+    let screen = text(&drive(&mut a, 80, 24, chars("v")));
+    assert!(
+        screen.contains("Whole dive"),
+        "v goes on to the dive: {screen}"
+    );
+    let screen = text(&drive(&mut a, 80, 24, chars("v")));
+    assert!(screen.contains("Depth vs time"), "and back: {screen}");
+}
+
+#[test]
+fn the_map_is_a_sweep_of_the_search_space_at_the_panel_resolution() {
+    let mut a = app();
+    drive(&mut a, 120, 40, chars("v"));
+    let map = a.derived.map.clone().expect("shown").expect("made");
+    let (nx, ny) = lander::tui::view::map::grid_dims(120, 40);
+    assert_eq!(
+        (map.sweep.x.values.len(), map.sweep.y.values.len()),
+        (nx, ny)
+    );
+    assert_eq!(map.sweep.x.values[0], 370.0);
+    assert_eq!(map.sweep.x.values[nx - 1], 580.0);
+    assert_eq!(map.sweep.y.values[ny - 1], 1.2);
+    // Every cell is the steady model of its design (paper Eq. 11, 12, checks 14-16).
+    let m = &a.model_mission;
+    for (iy, &plate) in map.sweep.y.values.iter().enumerate().step_by(7) {
+        for (ix, &ballast) in map.sweep.x.values.iter().enumerate().step_by(11) {
+            let d = Design {
+                spheres: 5,
+                ballast_kg: ballast,
+                plate_area_m2: plate,
+            };
+            let want = physics::assess(m, &d, 5133.0);
+            let cell = map.sweep.cell(ix, iy);
+            assert_eq!(cell.descent_time_h, want.steady.descent_time_h);
+            assert_eq!(cell.failed.none(), want.feasible(), "{d:?}");
+        }
+    }
+    // Some designs fail (light ballast with a large plate is too slow), most pass.
+    let failing = map.sweep.cells.iter().filter(|c| !c.failed.none()).count();
+    assert!(
+        failing > 0 && failing < map.sweep.cells.len() / 2,
+        "{failing}"
+    );
+    // The shipped set's 5-sphere designs are drawn on it.
+    let fives = a
+        .pareto
+        .as_ref()
+        .expect("set")
+        .points
+        .iter()
+        .filter(|p| p.design.spheres == 5)
+        .count();
+    assert!(fives > 0 && !map.pareto_cells.is_empty());
+    // A smaller terminal gets a coarser map, recomputed on resize.
+    drive(&mut a, 80, 24, vec![Ok(Event::Resize(80, 24))]);
+    let small = a.derived.map.clone().expect("shown").expect("made");
+    assert_eq!(
+        small.sweep.x.values.len(),
+        lander::tui::view::map::grid_dims(80, 24).0
+    );
+}
+
+#[test]
+fn the_map_mark_moves_with_ballast_and_the_map_follows_spheres() {
+    let mut a = app();
+    let screen = text(&drive(&mut a, 80, 24, chars("vjj")));
+    assert_eq!(a.field, lander::tui::app::Field::Ballast);
+    let mark = a.derived.map.clone().expect("shown").expect("made").mark;
+    let (row, col) = find(&screen, '◆').expect("the current design is on the map");
+    // Ballast 392 → 492 kg (coarse step up ten times): the mark moves right, same row.
+    let keys = (0..10).map(|_| key(KeyCode::Char('L'))).collect();
+    let screen = text(&drive(&mut a, 80, 24, keys));
+    assert_eq!(a.mission.design.ballast_kg, 492.0);
+    let moved = a.derived.map.clone().expect("shown").expect("made").mark;
+    let (row2, col2) = find(&screen, '◆').expect("still on the map");
+    assert_eq!(row2, row);
+    assert!(col2 > col + 10, "{col} → {col2}");
+    assert!(moved.expect("on").0 > mark.expect("on").0);
+    // Ballast beyond the search space: the mark leaves the map and the legend says so.
+    let keys = (0..10).map(|_| key(KeyCode::Char('L'))).collect();
+    let screen = text(&drive(&mut a, 80, 24, keys));
+    assert!(screen.contains("◆ design off map"), "{screen}");
+    // Four spheres: the title and the sweep follow.
+    let before = a.derived.map.clone();
+    let screen = text(&drive(&mut a, 80, 24, chars("kh")));
+    assert_eq!(a.mission.design.spheres, 4);
+    assert!(screen.contains("· 4 spheres"), "{screen}");
+    assert_ne!(before, a.derived.map);
+}
+
+#[test]
+fn tab_in_the_map_view_keeps_the_design_pane() {
+    let mut a = app();
+    let screen = text(&drive(
+        &mut a,
+        80,
+        24,
+        vec![
+            key(KeyCode::Tab),
+            Ok(Event::Key(KeyEvent::new(
+                KeyCode::Char('v'),
+                KeyModifiers::NONE,
+            ))),
+            key(KeyCode::Tab),
+        ],
+    ));
+    assert_eq!(a.focus, lander::tui::app::Pane::Design);
+    assert!(screen.contains("v shows it again"), "{screen}");
+}
+
+/// The planner on the shipped sea-water mission (TEOS-10 water, a current, uncertainties and a
+/// planned bottom time), without colour.
+fn seawater_app() -> App {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("missions/western-pacific-2021-seawater.toml");
+    let args = TuiArgs {
+        mission: Some(path),
+        no_color: true,
+        ..TuiArgs::default()
+    };
+    build_app(&args).expect("the sea-water mission loads")
+}
+
+#[test]
+fn snapshot_whole_dive_with_every_table_80x24() {
+    let mut a = seawater_app();
+    let screen = text(&drive(&mut a, 80, 24, vec![]));
+    let mc = a
+        .derived
+        .monte_carlo
+        .clone()
+        .expect("declared")
+        .expect("runs");
+    assert_eq!(mc.samples, lander::tui::app::KEYSTROKE_SAMPLES);
+    // The failure probabilities beside the checks, the whole dive under them.
+    let p = mc.failure_probability;
+    assert!(
+        screen.contains(&format!(
+            "descent time P(fail) {:>5.1}%",
+            p.descent_time * 100.0
+        )),
+        "{screen}"
+    );
+    assert!(screen.contains("rises        P(fail)"), "{screen}");
+    let plan = &a.derived.plan;
+    let up = plan.ascent.time_h.expect("rises");
+    assert!(screen.contains(&format!("{up:.2} h up")), "{screen}");
+    let landing_h = a.derived.descent.outcome.landing_time_s().expect("lands") / 3600.0;
+    let surfaces = plan.surfacing_time_h(Some(landing_h)).expect("planned");
+    assert!(
+        (surfaces - (landing_h + 2.0 + up)).abs() < 1e-9,
+        "landing + the mission's 2 h on the seabed + the ascent"
+    );
+    assert!(
+        screen.contains(&format!("surfaces {surfaces:.2} h after the drop")),
+        "{screen}"
+    );
+    let drift = plan.drift.expect("a current profile");
+    assert!(
+        screen.contains(&format!("lands {:.0} m toward", drift.landing.distance_m())),
+        "{screen}"
+    );
+    // The band around the descent curve.
+    assert!(
+        !a.derived.band.0.is_empty() && screen.contains("p5–p95"),
+        "{screen}"
+    );
+    for (lo, hi) in a.derived.band.0.iter().zip(&a.derived.band.1) {
+        assert!(lo.0 <= hi.0 && lo.1 == hi.1, "{lo:?} {hi:?}");
+    }
+    // The RMS is of the curve drawn: through the sea-water column the model is slower still.
+    assert!(a.derived.log_rms_m[0] > 900.0, "{}", a.derived.log_rms_m[0]);
+    insta::assert_snapshot!("seawater_main_80x24", screen);
+
+    let screen = text(&drive(&mut a, 80, 24, chars("vv")));
+    assert_eq!(a.view, BodyView::Dive);
+    for want in [
+        "Whole dive",
+        "bottom   2.00 h on the seabed (planned)",
+        "Monte Carlo, 500 samples: p5 / p50 / p95",
+        "D drop L land S surface",
+    ] {
+        assert!(screen.contains(want), "{want:?} missing:\n{screen}");
+    }
+    // The plan view under the figures: the drop, landing and surfacing points.
+    let plan_rows: Vec<String> = screen
+        .lines()
+        .skip(12)
+        .map(|l| l.chars().skip(37).collect::<String>())
+        .filter(|l| !l.contains("D drop"))
+        .collect();
+    for point in ['D', 'L', 'S'] {
+        assert!(
+            plan_rows.iter().any(|l| l.contains(point)),
+            "{point} missing from the plan view:\n{screen}"
+        );
+    }
+    insta::assert_snapshot!("whole_dive_seawater_80x24", screen);
+}
+
+#[test]
+fn snapshot_whole_dive_without_the_optional_tables() {
+    let mut a = app();
+    let screen = text(&drive(&mut a, 80, 24, chars("vv")));
+    assert!(a.derived.monte_carlo.is_none() && a.derived.plan.drift.is_none());
+    for want in [
+        "surfaces none: no bottom time planned",
+        "drift    none: no [current] profile",
+        "uncert.  none: no [uncertainty] table",
+        "surfacing: no bottom time planned",
+        "drift: no current in the mission",
+    ] {
+        assert!(screen.contains(want), "{want:?} missing:\n{screen}");
+    }
+    assert!(
+        !screen.contains("P(fail)"),
+        "no made-up probabilities:\n{screen}"
+    );
+    insta::assert_snapshot!("whole_dive_embedded_80x24", screen);
+}
+
+/// Keys that clear a prompt's `n` characters.
+fn backspaces(n: usize) -> Vec<io::Result<Event>> {
+    (0..n).map(|_| key(KeyCode::Backspace)).collect()
+}
+
+#[test]
+fn e_writes_the_pre_dive_sheet_of_the_design_shown() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("sheet.html");
+    let mut a = app();
+    // Spheres 5 → 4, ballast 392 → 402 kg, then the calibrated model.
+    let screen = text(&drive(&mut a, 80, 24, chars("jhjLme")));
+    let default = a.default_sheet_path().display().to_string();
+    assert_eq!(default, "pre-dive-western-pacific-2021.html");
+    assert!(screen.contains("Write the pre-dive sheet"), "{screen}");
+    assert!(screen.contains(&format!("Path {default}_")), "{screen}");
+    let mut keys = backspaces(default.len());
+    keys.extend(chars(&path.display().to_string()));
+    keys.push(key(KeyCode::Enter));
+    let screen = text(&drive(&mut a, 80, 24, keys));
+    assert_eq!(a.mode, Mode::Normal, "{screen}");
+    assert!(screen.contains("wrote the pre-dive sheet to"), "{screen}");
+    let page = std::fs::read_to_string(&path).expect("written");
+    assert!(page.starts_with("<!DOCTYPE html>"), "{}", &page[..40]);
+    assert!(page.contains("Ballast (weight stack)") && page.contains("402.0 kg"));
+    assert!(page.contains("planned 4)"), "spheres on the checklist");
+    // The figures of the calibrated model for this design.
+    let t = a.derived.descent.outcome.landing_time_s().expect("lands") / 3600.0;
+    let steady = a.derived.assessment.steady.descent_time_h.expect("sinks");
+    assert!(
+        page.contains(&format!("{steady:.2} h")),
+        "steady time {steady:.2}"
+    );
+    let paper = physics::steady(&a.mission, &a.mission.design, 5133.0)
+        .descent_time_h
+        .expect("sinks");
+    assert!(
+        steady < paper - 0.3,
+        "the calibrated model's, not the paper's"
+    );
+    assert!((t - steady).abs() < 0.05);
+    // Asked before overwriting; a missing folder is refused and nothing is written.
+    let mut keys = chars("e");
+    keys.extend(backspaces(default.len()));
+    keys.extend(chars(&path.display().to_string()));
+    keys.push(key(KeyCode::Enter));
+    let screen = text(&drive(&mut a, 80, 24, keys));
+    assert!(screen.contains("exists: Enter again"), "{screen}");
+    let mut keys = backspaces(path.display().to_string().len());
+    let missing = dir.path().join("no-such-folder/sheet.html");
+    keys.extend(chars(&missing.display().to_string()));
+    keys.push(key(KeyCode::Enter));
+    let screen = text(&drive(&mut a, 80, 24, keys));
+    assert!(screen.contains("does not exist"), "{screen}");
+    assert!(!missing.exists());
+    drive(&mut a, 80, 24, vec![key(KeyCode::Esc)]);
+    assert_eq!(a.mode, Mode::Normal);
+}
+
+#[test]
+fn e_is_the_sheet_and_enter_still_types_a_value() {
+    let mut a = app();
+    drive(&mut a, 80, 24, chars("e"));
+    assert!(matches!(a.mode, Mode::SheetPath { .. }), "{:?}", a.mode);
+    drive(&mut a, 80, 24, vec![key(KeyCode::Esc), key(KeyCode::Enter)]);
+    assert!(matches!(a.mode, Mode::EditValue { .. }), "{:?}", a.mode);
+    // Beside a mission file, the sheet goes into its folder.
+    let b = seawater_app();
+    let want = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("missions/pre-dive-western-pacific-2021-sea-water.html");
+    assert_eq!(b.default_sheet_path(), want);
 }
 
 #[test]

@@ -16,6 +16,13 @@ use crate::physics::{self, Assessment, Descent};
 
 /// Points wanted in the descent series (the sample interval is chosen to give about this many).
 pub const SERIES_POINTS: f64 = 300.0;
+/// Monte Carlo samples per keystroke (the band and the failure probabilities), when the
+/// mission declares uncertainties. The pre-dive sheet uses [`SHEET_SAMPLES`].
+pub const KEYSTROKE_SAMPLES: usize = 500;
+/// Monte Carlo samples on the pre-dive sheet (as `lander report`'s default).
+pub const SHEET_SAMPLES: usize = 10_000;
+/// Seed of every Monte Carlo the planner runs (as `lander report`'s default).
+pub const MONTE_CARLO_SEED: u64 = 1;
 
 /// One of the four values in the design pane.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -130,6 +137,207 @@ pub enum ChartMode {
     Both,
 }
 
+/// What the right-hand side of the screen shows (`v` cycles).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BodyView {
+    /// The descent chart and the Pareto picker.
+    Charts,
+    /// The design map: a heat map over ballast × plate area (paper Figure 5).
+    Map,
+    /// The whole dive: ascent, surfacing, drift with a plan view, the Monte Carlo.
+    Dive,
+}
+
+/// What the design map shades (`t` toggles).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MapQuantity {
+    /// Steady descent time, h (Eq. 11).
+    DescentTime,
+    /// Subsidence, mm (Eq. 12).
+    Subsidence,
+}
+
+impl MapQuantity {
+    /// The name in the map's title.
+    pub fn name(self) -> &'static str {
+        match self {
+            MapQuantity::DescentTime => "descent time",
+            MapQuantity::Subsidence => "subsidence",
+        }
+    }
+
+    /// The unit.
+    pub fn unit(self) -> &'static str {
+        match self {
+            MapQuantity::DescentTime => "h",
+            MapQuantity::Subsidence => "mm",
+        }
+    }
+
+    /// The value of a cell, if it has one (it sinks).
+    pub fn of(self, cell: &crate::sweep::Cell) -> Option<f64> {
+        match self {
+            MapQuantity::DescentTime => cell.descent_time_h,
+            MapQuantity::Subsidence => cell.subsidence_mm,
+        }
+    }
+}
+
+/// The design map as shown: the sweep over ballast (columns) × plate area (rows) at the current
+/// sphere count, depth and model, the shading bands, and where the current design and the
+/// Pareto set's designs with that sphere count fall.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DesignMap {
+    /// The sweep: x = ballast, kg; y = plate area, m² (row 0 the smallest).
+    pub sweep: crate::sweep::Sweep,
+    /// What is shaded.
+    pub quantity: MapQuantity,
+    /// Band edges in the quantity's unit, increasing: band `k` is `edges[k]..edges[k+1]`,
+    /// over the values of the cells that pass every check.
+    pub edges: [f64; 5],
+    /// The current design's cell (column, row), if it lies on the map.
+    pub mark: Option<(usize, usize)>,
+    /// Cells of the Pareto set's designs with the current sphere count.
+    pub pareto_cells: Vec<(usize, usize)>,
+}
+
+impl DesignMap {
+    /// Sweeps `mission` (its design's sphere count, the site depth) over its search space's
+    /// ballast and plate ranges on an `nx` × `ny` grid.
+    pub fn new(
+        mission: &Mission,
+        pareto: Option<&ParetoSet>,
+        quantity: MapQuantity,
+        (nx, ny): (usize, usize),
+    ) -> Result<DesignMap, String> {
+        use crate::sweep::{self, Axis, Variable};
+        let clamp = |n: usize| n.clamp(1, sweep::MAX_STEPS);
+        let xr = Variable::Ballast.default_range(mission);
+        let yr = Variable::Plate.default_range(mission);
+        let x = Axis::new("x", Variable::Ballast, xr, clamp(nx)).map_err(|e| e.to_string())?;
+        let y = Axis::new("y", Variable::Plate, yr, clamp(ny)).map_err(|e| e.to_string())?;
+        let design = mission.design;
+        let sweep = sweep::sweep(mission, &design, mission.site.depth_m, x, y)
+            .map_err(|e| e.to_string())?;
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for v in sweep
+            .cells
+            .iter()
+            .filter(|c| c.failed.none())
+            .filter_map(|c| quantity.of(c))
+        {
+            lo = lo.min(v);
+            hi = hi.max(v);
+        }
+        if !lo.is_finite() {
+            // Nothing feasible: bands over every value there is.
+            for v in sweep.cells.iter().filter_map(|c| quantity.of(c)) {
+                lo = lo.min(v);
+                hi = hi.max(v);
+            }
+        }
+        if !lo.is_finite() {
+            (lo, hi) = (0.0, 0.0);
+        }
+        let edges = std::array::from_fn(|k| lo + (hi - lo) * k as f64 / 4.0);
+        let cell_of = |d: &Design| {
+            let at = |v: f64, (a, b): (f64, f64), n: usize| {
+                if !(a..=b).contains(&v) {
+                    return None;
+                }
+                let t = if b > a { (v - a) / (b - a) } else { 0.0 };
+                Some(((t * (n.saturating_sub(1)) as f64).round() as usize).min(n - 1))
+            };
+            Some((
+                at(d.ballast_kg, xr, sweep.x.values.len())?,
+                at(d.plate_area_m2, yr, sweep.y.values.len())?,
+            ))
+        };
+        let mark = cell_of(&design);
+        let mut pareto_cells: Vec<(usize, usize)> = pareto
+            .map(|p| {
+                p.points
+                    .iter()
+                    .filter(|q| q.design.spheres == design.spheres)
+                    .filter_map(|q| cell_of(&q.design))
+                    .collect()
+            })
+            .unwrap_or_default();
+        pareto_cells.sort_unstable();
+        pareto_cells.dedup();
+        Ok(DesignMap {
+            sweep,
+            quantity,
+            edges,
+            mark,
+            pareto_cells,
+        })
+    }
+
+    /// The band (0 to 3) of `value`.
+    pub fn band(&self, value: f64) -> usize {
+        (1..4).filter(|&k| value >= self.edges[k]).count()
+    }
+}
+
+/// Which coefficients the model uses: the mission file's, or the other side of the
+/// calibration switch (`m`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ModelChoice {
+    /// The mission file's own drag scale and added mass.
+    Mission,
+    /// The other set: calibrated on the first dive log for an uncalibrated mission, the
+    /// pre-calibration (paper's) values for a calibrated one.
+    Other,
+}
+
+/// The coefficients the calibration switch changes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Coefficients {
+    /// Scale on every drag term, dimensionless (`drag.scale`; 1 = the paper's Eq. 6, 7).
+    pub drag_scale: f64,
+    /// Added mass in heave, kg (`lander.added_mass_kg`; Table 3).
+    pub added_mass_kg: f64,
+    /// Whether these come from a calibration on a dive log.
+    pub calibrated: bool,
+}
+
+impl Coefficients {
+    /// The coefficients `mission` uses.
+    pub fn of(mission: &Mission) -> Self {
+        Coefficients {
+            drag_scale: mission.drag.scale,
+            added_mass_kg: mission.lander.added_mass_kg,
+            calibrated: mission.calibration.is_some(),
+        }
+    }
+
+    /// How the title names the model: `paper`, `calibrated (drag ×0.45)` or `drag ×0.80`.
+    pub fn label(&self) -> String {
+        if self.calibrated {
+            format!("calibrated (drag ×{:.2})", self.drag_scale)
+        } else if self.drag_scale == 1.0 {
+            "paper".to_string()
+        } else {
+            format!("drag ×{:.2}", self.drag_scale)
+        }
+    }
+
+    /// One word for the set: `paper`, `calibrated` or `drag ×0.80`.
+    pub fn short(&self) -> String {
+        if self.calibrated {
+            "calibrated".to_string()
+        } else {
+            self.label()
+        }
+    }
+
+    fn apply(&self, mission: &mut Mission) {
+        mission.drag.scale = self.drag_scale;
+        mission.lander.added_mass_kg = self.added_mass_kg;
+    }
+}
+
 /// What the user is doing.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Mode {
@@ -145,6 +353,15 @@ pub enum Mode {
         input: String,
         /// Why the last submitted value was refused.
         error: Option<String>,
+    },
+    /// Typing the path to write the pre-dive sheet to.
+    SheetPath {
+        /// What has been typed (starts with the default path).
+        input: String,
+        /// Why the last submitted path was refused, or the overwrite question.
+        error: Option<String>,
+        /// The typed path exists and Enter was pressed once: a second Enter overwrites it.
+        overwrite_armed: bool,
     },
     /// Typing the path to save to.
     SavePath {
@@ -190,6 +407,14 @@ pub enum Action {
     Pick,
     /// Cycle the chart mode.
     CycleChart,
+    /// Switch the model between the mission's coefficients and the calibrated (or paper's) set.
+    ToggleModel,
+    /// Cycle the right-hand view: charts and Pareto, design map, whole dive.
+    CycleView,
+    /// Write the pre-dive sheet for the current design (asks for the path).
+    WriteSheet,
+    /// Toggle what the design map shades: descent time or subsidence.
+    ToggleMapQuantity,
     /// Recompute the Pareto set for the current depth (NSGA-II with the mission's settings).
     RecomputePareto,
     /// Save into the mission file (asks a path for the embedded default).
@@ -245,7 +470,12 @@ pub struct ParetoSet {
     pub points: Vec<ParetoPoint>,
     /// Water depth the set was computed for, m (descent time scales with it, Eq. 11).
     pub depth_m: f64,
+    /// The model the set was computed with.
+    pub model: ModelChoice,
 }
+
+/// Chart points: (t min, value).
+pub type Series = Vec<(f64, f64)>;
 
 /// Everything the screen shows, derived from the mission in [`App::recompute`].
 #[derive(Debug, Clone, PartialEq)]
@@ -264,6 +494,23 @@ pub struct Derived {
     pub log_depth: Vec<(f64, f64)>,
     /// Dive-log mean velocity between consecutive fixes: (t min at the midpoint, v m/s).
     pub log_velocity: Vec<(f64, f64)>,
+    /// Per dive log, the model's RMS depth error at its fixes, m, for the design and depth the
+    /// mission was loaded with (the dive the log recorded), with the model in use.
+    pub log_rms_m: Vec<f64>,
+    /// The model in use, as the title names it (`paper`, `calibrated (drag ×0.45)`).
+    pub model_label: String,
+    /// The coefficients everything here was computed with.
+    pub coefficients: Coefficients,
+    /// The design map when it is shown (or why it cannot be made).
+    pub map: Option<Result<DesignMap, String>>,
+    /// The whole dive: ascent, surfacing (with the mission's planned bottom time), drift.
+    pub plan: crate::plan::DivePlan,
+    /// The Monte Carlo over the mission's declared uncertainties ([`KEYSTROKE_SAMPLES`]
+    /// samples); `None` when the mission declares none.
+    pub monte_carlo: Option<Result<crate::montecarlo::MonteCarlo, String>>,
+    /// The Monte Carlo's arrival-time band around the descent curve: (t min, −depth m) of the
+    /// 5th and of the 95th percentile at each band depth.
+    pub band: (Series, Series),
     /// Time axis end, min (covers the model and the logs).
     pub t_max_min: f64,
     /// Velocity axis end, m/s.
@@ -275,7 +522,8 @@ pub struct Derived {
     pub notes: Vec<String>,
     /// Whether the design or depth differs from what was last saved or loaded.
     pub modified: bool,
-    /// Whether the Pareto set was computed for another depth than the site's now.
+    /// Whether the Pareto set was computed for another depth than the site's now, or with the
+    /// other model.
     pub pareto_stale: bool,
     /// The Pareto set's points as (descent time h, subsidence mm).
     pub front: Vec<(f64, f64)>,
@@ -288,6 +536,18 @@ pub struct Derived {
 pub struct App {
     /// The mission; the design pane edits `design` and `site.depth_m`.
     pub mission: Mission,
+    /// Which coefficients the model uses (`m` switches).
+    pub model: ModelChoice,
+    /// The coefficients in use (the chosen side of the switch).
+    pub coefficients: Coefficients,
+    /// The other side of the switch, made on the first `m` (calibrating takes a few ms); the
+    /// error says why there is none.
+    pub other_model: Option<Result<Coefficients, String>>,
+    /// The mission with the chosen model's coefficients: what every figure is computed with.
+    /// Its design and depth follow `mission`'s in [`App::recompute`].
+    pub model_mission: Mission,
+    /// The design and depth the mission was loaded with: the dive its logs recorded.
+    pub logged: (Design, f64),
     /// Where the mission came from (its text is what saving edits).
     pub source: Source,
     /// Dive logs named by the mission.
@@ -306,6 +566,12 @@ pub struct App {
     pub field: Field,
     /// Which curves the chart shows.
     pub chart: ChartMode,
+    /// What the right-hand side shows.
+    pub view: BodyView,
+    /// What the design map shades.
+    pub map_quantity: MapQuantity,
+    /// The terminal's size, columns × rows (the map's resolution follows it).
+    pub screen: (u16, u16),
     /// What the user is doing.
     pub mode: Mode,
     /// The message line.
@@ -352,8 +618,21 @@ impl App {
             Err(e) => (Vec::new(), Some(e)),
         };
         let saved = (mission.design, mission.site.depth_m);
-        let derived = Self::derive(&mission, &logs, None, saved);
+        let derived = Self::derive(
+            &mission,
+            &logs,
+            None,
+            saved,
+            Self::log_rms(&mission, &logs, saved),
+            (ModelChoice::Mission, Coefficients::of(&mission)),
+            None,
+        );
         App {
+            model: ModelChoice::Mission,
+            coefficients: Coefficients::of(&mission),
+            other_model: None,
+            model_mission: mission.clone(),
+            logged: saved,
             mission,
             source,
             logs,
@@ -364,6 +643,9 @@ impl App {
             focus: Pane::Design,
             field: Field::Depth,
             chart: ChartMode::Depth,
+            view: BodyView::Charts,
+            map_quantity: MapQuantity::DescentTime,
+            screen: (super::view::MIN_WIDTH, super::view::MIN_HEIGHT),
             mode: Mode::Normal,
             message: None,
             saved,
@@ -378,7 +660,11 @@ impl App {
     pub fn set_pareto(&mut self, mut points: Vec<ParetoPoint>, depth_m: f64) {
         points.retain(|p| p.descent_time_h.is_finite() && p.subsidence_mm.is_finite());
         points.sort_by(|a, b| a.descent_time_h.total_cmp(&b.descent_time_h));
-        self.pareto = Some(ParetoSet { points, depth_m });
+        self.pareto = Some(ParetoSet {
+            points,
+            depth_m,
+            model: self.model,
+        });
         self.recompute();
         self.pareto_cursor = self.nearest_pareto_point().unwrap_or(0);
     }
@@ -388,7 +674,7 @@ impl App {
     /// settings (about 5 ms). Says on the message line what happened.
     pub fn recompute_pareto(&mut self) {
         let depth_m = self.mission.site.depth_m;
-        match crate::optimize::set_for(&self.mission) {
+        match crate::optimize::set_for(&self.model_mission) {
             Ok(set) => {
                 let n = set.points.len();
                 self.set_pareto(set.points, depth_m);
@@ -441,7 +727,9 @@ impl App {
                 Pane::Pareto => Scope::Pareto,
             },
             Mode::Help => Scope::Help,
-            Mode::EditValue { .. } | Mode::SavePath { .. } => Scope::Prompt,
+            Mode::EditValue { .. } | Mode::SavePath { .. } | Mode::SheetPath { .. } => {
+                Scope::Prompt
+            }
             Mode::ConfirmQuit => Scope::Confirm,
         }
     }
@@ -449,14 +737,72 @@ impl App {
     /// Recomputes everything shown from the mission: the assessment, the descent series, the
     /// flags, the Pareto overlay and the modified mark. The only place derived state is set.
     pub fn recompute(&mut self) {
-        self.derived = Self::derive(&self.mission, &self.logs, self.pareto.as_ref(), self.saved);
+        self.model_mission.design = self.mission.design;
+        self.model_mission.site.depth_m = self.mission.site.depth_m;
+        // The logged dive's RMS changes only with the model: kept from the last recompute
+        // unless the model was switched.
+        let log_rms_m = if self.derived.coefficients == self.coefficients {
+            std::mem::take(&mut self.derived.log_rms_m)
+        } else {
+            Self::log_rms(&self.model_mission, &self.logs, self.logged)
+        };
+        self.derived = Self::derive(
+            &self.model_mission,
+            &self.logs,
+            self.pareto.as_ref(),
+            self.saved,
+            log_rms_m,
+            (self.model, self.coefficients),
+            (self.view == BodyView::Map).then(|| {
+                (
+                    self.map_quantity,
+                    super::view::map::grid_dims(self.screen.0, self.screen.1),
+                )
+            }),
+        );
     }
 
+    /// Tells the app the terminal's size (at start and on every resize): the design map's
+    /// resolution follows it.
+    pub fn set_screen(&mut self, width: u16, height: u16) {
+        if self.screen != (width, height) {
+            self.screen = (width, height);
+            if self.view == BodyView::Map {
+                self.recompute();
+            }
+        }
+    }
+
+    /// Per dive log, the RMS depth error at its fixes of `mission`'s model for the logged dive
+    /// (`logged` design and depth), m. Simulated through the mission's water column (as the
+    /// curve is), so the figure belongs to the model drawn; for the paper's water it is
+    /// `calibrate::log_rms_m`'s.
+    fn log_rms(mission: &Mission, logs: &[DiveLog], logged: (Design, f64)) -> Vec<f64> {
+        if logs.is_empty() {
+            return Vec::new();
+        }
+        use crate::calibrate::compare::{MODEL_SAMPLE_INTERVAL_S, depth_at_m, rms};
+        let flown = physics::simulate(mission, &logged.0, logged.1, MODEL_SAMPLE_INTERVAL_S);
+        logs.iter()
+            .map(|log| {
+                rms(log
+                    .points
+                    .iter()
+                    .map(|p| depth_at_m(&flown.samples, p.t_s) - p.depth_m))
+            })
+            .collect()
+    }
+
+    /// Everything shown, from `mission` (the file's mission with the chosen model's
+    /// coefficients).
     fn derive(
         mission: &Mission,
         logs: &[DiveLog],
         pareto: Option<&ParetoSet>,
         saved: (Design, f64),
+        log_rms_m: Vec<f64>,
+        (model, coefficients): (ModelChoice, Coefficients),
+        map: Option<(MapQuantity, (usize, usize))>,
     ) -> Derived {
         let design = mission.design;
         let depth_m = mission.site.depth_m;
@@ -490,9 +836,38 @@ impl App {
                 )
             }));
         }
+        let plan = crate::plan::plan(mission, &design, depth_m, None);
+        let monte_carlo = (!mission.uncertainty.is_zero()).then(|| {
+            crate::montecarlo::run(
+                mission,
+                &design,
+                depth_m,
+                &crate::montecarlo::Options {
+                    samples: KEYSTROKE_SAMPLES,
+                    seed: MONTE_CARLO_SEED,
+                    threads: 0,
+                },
+            )
+            .map_err(|e| e.to_string())
+        });
+        let band = match &monte_carlo {
+            Some(Ok(mc)) => mc
+                .band
+                .iter()
+                .filter(|b| b.time_s.p95.is_finite())
+                .map(|b| {
+                    (
+                        (b.time_s.p5 / 60.0, -b.depth_m),
+                        (b.time_s.p95 / 60.0, -b.depth_m),
+                    )
+                })
+                .unzip(),
+            _ => (Vec::new(), Vec::new()),
+        };
         let t_end = depth_series
             .iter()
             .chain(&log_depth)
+            .chain(&band.1)
             .map(|p| p.0)
             .fold(0.0_f64, f64::max);
         let t_max_min = if t_end > 0.0 { t_end * 1.05 } else { 1.0 };
@@ -569,7 +944,7 @@ impl App {
         });
         Derived {
             modified: (design, depth_m) != saved,
-            pareto_stale: pareto.is_some_and(|p| p.depth_m != depth_m),
+            pareto_stale: pareto.is_some_and(|p| p.depth_m != depth_m || p.model != model),
             assessment,
             descent,
             sample_interval_s,
@@ -577,6 +952,13 @@ impl App {
             velocity_series,
             log_depth,
             log_velocity,
+            log_rms_m,
+            model_label: coefficients.label(),
+            coefficients,
+            map: map.map(|(quantity, dims)| DesignMap::new(mission, pareto, quantity, dims)),
+            plan,
+            monte_carlo,
+            band,
             t_max_min,
             v_max_m_s,
             flags,
@@ -680,7 +1062,10 @@ impl App {
                 self.handle_key(k);
                 true
             }
-            Event::Resize(..) => true,
+            Event::Resize(w, h) => {
+                self.set_screen(*w, *h);
+                true
+            }
             _ => false,
         }
     }
@@ -735,6 +1120,10 @@ impl App {
                     Mode::Help
                 };
             }
+            Action::FocusNext | Action::FocusPrev if self.view != BodyView::Charts => {
+                self.focus = Pane::Design;
+                self.info("the Pareto pane is hidden in this view: v shows it again");
+            }
             Action::FocusNext | Action::FocusPrev => {
                 self.focus = match self.focus {
                     Pane::Design => Pane::Pareto,
@@ -780,6 +1169,38 @@ impl App {
                 };
             }
             Action::RecomputePareto => self.recompute_pareto(),
+            Action::ToggleModel => self.toggle_model(),
+            Action::CycleView => {
+                self.view = match self.view {
+                    BodyView::Charts => BodyView::Map,
+                    BodyView::Map => BodyView::Dive,
+                    BodyView::Dive => BodyView::Charts,
+                };
+                if self.view != BodyView::Charts {
+                    self.focus = Pane::Design;
+                }
+                self.recompute();
+            }
+            Action::ToggleMapQuantity => {
+                self.map_quantity = match self.map_quantity {
+                    MapQuantity::DescentTime => MapQuantity::Subsidence,
+                    MapQuantity::Subsidence => MapQuantity::DescentTime,
+                };
+                self.recompute();
+                if self.view != BodyView::Map {
+                    self.info(format!(
+                        "the design map will shade {}: v opens it",
+                        self.map_quantity.name()
+                    ));
+                }
+            }
+            Action::WriteSheet => {
+                self.mode = Mode::SheetPath {
+                    input: self.default_sheet_path().display().to_string(),
+                    error: None,
+                    overwrite_armed: false,
+                };
+            }
             Action::Save => self.save(false),
             Action::SaveAs => self.ask_path(false),
             Action::Input(c) => match &mut self.mode {
@@ -792,6 +1213,11 @@ impl App {
                     error,
                     overwrite_armed,
                     ..
+                }
+                | Mode::SheetPath {
+                    input,
+                    error,
+                    overwrite_armed,
                 } => {
                     input.push(c);
                     *error = None;
@@ -809,6 +1235,11 @@ impl App {
                     error,
                     overwrite_armed,
                     ..
+                }
+                | Mode::SheetPath {
+                    input,
+                    error,
+                    overwrite_armed,
                 } => {
                     input.pop();
                     *error = None;
@@ -819,6 +1250,74 @@ impl App {
             Action::Cancel => self.mode = Mode::Normal,
             Action::Submit => self.submit(),
         }
+    }
+
+    /// The other side of the calibration switch: for a calibrated mission the values it had
+    /// before ([`crate::calibrate::uncalibrated`]); otherwise the drag scale fitted to the
+    /// first dive log for the design and depth the mission was loaded with.
+    fn make_other_model(&self) -> Result<Coefficients, String> {
+        if let Some(before) = crate::calibrate::uncalibrated(&self.mission) {
+            return Ok(Coefficients::of(&before));
+        }
+        let Some(log) = self.logs.first() else {
+            return Err(match &self.log_error {
+                Some(e) => format!("no dive log to calibrate on ({e})"),
+                None => "no dive log to calibrate on: the mission names none".to_string(),
+            });
+        };
+        let mut flown = self.mission.clone();
+        flown.design = self.logged.0;
+        flown.site.depth_m = self.logged.1;
+        crate::calibrate::calibrated_mission(&flown, log)
+            .map(|m| Coefficients {
+                calibrated: true,
+                ..Coefficients::of(&m)
+            })
+            .map_err(|e| format!("calibration on {} failed: {e}", log.name))
+    }
+
+    /// `m`: switches the model between the mission's coefficients and the other set, and says
+    /// on the message line how each predicts the logged dive.
+    fn toggle_model(&mut self) {
+        if self.other_model.is_none() {
+            self.other_model = Some(self.make_other_model());
+        }
+        let other = match &self.other_model {
+            Some(Ok(c)) => *c,
+            Some(Err(e)) => {
+                let e = e.clone();
+                self.error(format!("model not switched: {e}"));
+                return;
+            }
+            None => return,
+        };
+        let before_rms = self.derived.log_rms_m.first().copied();
+        let before = self.coefficients.short();
+        let mut model_mission = self.mission.clone();
+        (self.model, self.coefficients) = match self.model {
+            ModelChoice::Mission => {
+                other.apply(&mut model_mission);
+                model_mission.calibration = None;
+                (ModelChoice::Other, other)
+            }
+            ModelChoice::Other => (ModelChoice::Mission, Coefficients::of(&self.mission)),
+        };
+        self.model_mission = model_mission;
+        self.recompute();
+        let landing = match self.derived.descent.outcome.landing_time_s() {
+            Some(t) => format!("lands {:.0} min", t / 60.0),
+            None => "does not land".to_string(),
+        };
+        let rms = match (self.derived.log_rms_m.first(), before_rms) {
+            (Some(now), Some(was)) => {
+                format!(" · log RMS {now:.0} m ({before}: {was:.0} m)")
+            }
+            _ => String::new(),
+        };
+        self.info(format!(
+            "model: {} · {landing}{rms}",
+            self.derived.model_label
+        ));
     }
 
     fn pick(&mut self) {
@@ -849,6 +1348,11 @@ impl App {
 
     fn submit(&mut self) {
         match self.mode.clone() {
+            Mode::SheetPath {
+                input,
+                overwrite_armed,
+                ..
+            } => self.submit_sheet(input, overwrite_armed),
             Mode::EditValue { field, input, .. } => {
                 if input.trim().is_empty() {
                     self.mode = Mode::Normal;
@@ -925,6 +1429,115 @@ impl App {
                 }
             }
             _ => {}
+        }
+    }
+
+    /// Where `e` offers to write the sheet: `pre-dive-<mission>.html` beside the mission file,
+    /// or in the current folder for the embedded default.
+    pub fn default_sheet_path(&self) -> PathBuf {
+        let slug: String = self
+            .mission
+            .name
+            .chars()
+            .map(|c| {
+                if c.is_ascii_alphanumeric() {
+                    c.to_ascii_lowercase()
+                } else {
+                    '-'
+                }
+            })
+            .collect();
+        let slug = slug
+            .split('-')
+            .filter(|p| !p.is_empty())
+            .collect::<Vec<_>>()
+            .join("-");
+        let name = format!(
+            "pre-dive-{}.html",
+            if slug.is_empty() { "mission" } else { &slug }
+        );
+        match self.source.path.as_deref().and_then(Path::parent) {
+            Some(dir) if !dir.as_os_str().is_empty() => dir.join(name),
+            _ => PathBuf::from(name),
+        }
+    }
+
+    /// The pre-dive sheet for the current design, depth and model, as HTML: the mission's
+    /// planned bottom time, and a Monte Carlo of [`SHEET_SAMPLES`] when it declares
+    /// uncertainties.
+    pub fn sheet_html(&self) -> Result<String, String> {
+        let options =
+            (!self.model_mission.uncertainty.is_zero()).then_some(crate::montecarlo::Options {
+                samples: SHEET_SAMPLES,
+                seed: MONTE_CARLO_SEED,
+                threads: 0,
+            });
+        let sheet = crate::report::prepare(
+            &self.model_mission,
+            &self.source.display_name(),
+            &self.mission.design,
+            self.mission.site.depth_m,
+            None,
+            options.as_ref(),
+        )
+        .map_err(|e| e.to_string())?;
+        Ok(crate::report::render(
+            &sheet,
+            crate::report::SheetFormat::Html,
+        ))
+    }
+
+    fn submit_sheet(&mut self, input: String, overwrite_armed: bool) {
+        let typed = input.trim().to_string();
+        let refuse = |app: &mut App, e: String, armed: bool| {
+            app.mode = Mode::SheetPath {
+                input: input.clone(),
+                error: Some(e),
+                overwrite_armed: armed,
+            };
+        };
+        if typed.is_empty() {
+            refuse(self, "type a file path, e.g. pre-dive.html".into(), false);
+            return;
+        }
+        let path = PathBuf::from(&typed);
+        let dir = match path.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        if !dir.is_dir() {
+            refuse(
+                self,
+                format!("folder {} does not exist", dir.display()),
+                false,
+            );
+            return;
+        }
+        if path.is_dir() {
+            refuse(
+                self,
+                format!("{typed} is a folder: give a file name"),
+                false,
+            );
+            return;
+        }
+        if path.exists() && !overwrite_armed {
+            refuse(
+                self,
+                format!("{typed} exists: Enter again to overwrite it, or edit the path"),
+                true,
+            );
+            return;
+        }
+        match self
+            .sheet_html()
+            .and_then(|page| write_atomic(&path, page.as_bytes()))
+        {
+            Ok(()) => {
+                self.mode = Mode::Normal;
+                self.info(format!("wrote the pre-dive sheet to {typed}"));
+            }
+            Err(e) => refuse(self, format!("not written: {e}"), false),
         }
     }
 

@@ -159,7 +159,7 @@ pub const BINDINGS: &[Binding] = &[
         hint_keys: "HL",
         scope: Scope::Design,
         help: "coarse: 10 steps",
-        hint: Some("×10"),
+        hint: None,
     },
     Binding {
         keys: &[
@@ -175,8 +175,8 @@ pub const BINDINGS: &[Binding] = &[
         hint: None,
     },
     Binding {
-        keys: &[(plain(K::Enter), A::StartEdit), (ch('e'), A::StartEdit)],
-        label: "Enter e",
+        keys: &[(plain(K::Enter), A::StartEdit)],
+        label: "Enter",
         hint_keys: "Enter",
         scope: Scope::Design,
         help: "type an exact value",
@@ -242,12 +242,28 @@ pub const BINDINGS: &[Binding] = &[
         hint: Some("save"),
     },
     Binding {
+        keys: &[(ch('v'), A::CycleView)],
+        label: "v",
+        hint_keys: "v",
+        scope: Scope::Main,
+        help: "view: charts/map/dive",
+        hint: Some("view"),
+    },
+    Binding {
         keys: &[(ch('S'), A::SaveAs)],
         label: "S",
         hint_keys: "",
         scope: Scope::Main,
         help: "save to a new file",
         hint: None,
+    },
+    Binding {
+        keys: &[(ch('e'), A::WriteSheet)],
+        label: "e",
+        hint_keys: "e",
+        scope: Scope::Main,
+        help: "write pre-dive sheet",
+        hint: Some("sheet"),
     },
     Binding {
         keys: &[(ch('r'), A::RecomputePareto)],
@@ -264,6 +280,22 @@ pub const BINDINGS: &[Binding] = &[
         scope: Scope::Main,
         help: "chart: depth/speed/both",
         hint: Some("chart"),
+    },
+    Binding {
+        keys: &[(ch('m'), A::ToggleModel)],
+        label: "m",
+        hint_keys: "m",
+        scope: Scope::Main,
+        help: "model: paper/calibrated",
+        hint: Some("model"),
+    },
+    Binding {
+        keys: &[(ch('t'), A::ToggleMapQuantity)],
+        label: "t",
+        hint_keys: "",
+        scope: Scope::Main,
+        help: "map: time / subsidence",
+        hint: None,
     },
     Binding {
         keys: &[(ch('?'), A::ToggleHelp), (plain(K::F(1)), A::ToggleHelp)],

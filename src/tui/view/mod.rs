@@ -15,11 +15,17 @@
 //! │ message line                                                                      │
 //! └ key hints ────────────────────────────────────────────────────────────────────────┘
 //! ```
+//!
+//! `v` gives the whole right-hand column to the design map ([`map`]), then to the whole dive
+//! ([`dive`]: ascent, surfacing, drift and its plan view, the Monte Carlo), instead of the
+//! chart and the Pareto picker.
 
 mod chart;
 mod checks;
 mod design;
+pub mod dive;
 mod help;
+pub mod map;
 mod pareto;
 mod too_small;
 
@@ -28,7 +34,7 @@ use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Borders, Clear, Paragraph, Wrap};
 
-use super::app::{Action, App, Mode};
+use super::app::{Action, App, BodyView, Mode};
 use super::keys;
 use super::theme::Theme;
 
@@ -59,23 +65,34 @@ pub fn render(frame: &mut Frame, app: &App) {
         Layout::horizontal([Constraint::Length(LEFT_WIDTH), Constraint::Min(0)]).areas(body);
     let [design_area, checks_area] =
         Layout::vertical([Constraint::Length(8), Constraint::Min(0)]).areas(left);
-    let pareto_rows = if app.pareto.is_some() {
-        (body.height * 2 / 5).max(9)
-    } else {
-        4
-    };
-    let [chart_area, pareto_area] =
-        Layout::vertical([Constraint::Min(0), Constraint::Length(pareto_rows)]).areas(right);
     design::render(frame, design_area, app, theme);
     checks::render(frame, checks_area, app, theme);
-    chart::render(frame, chart_area, app, theme);
-    pareto::render(frame, pareto_area, app, theme);
+    match app.view {
+        BodyView::Charts => {
+            let pareto_rows = if app.pareto.is_some() {
+                (body.height * 2 / 5).max(9)
+            } else {
+                4
+            };
+            let [chart_area, pareto_area] =
+                Layout::vertical([Constraint::Min(0), Constraint::Length(pareto_rows)])
+                    .areas(right);
+            chart::render(frame, chart_area, app, theme);
+            pareto::render(frame, pareto_area, app, theme);
+        }
+        BodyView::Map => map::render(frame, right, app, theme),
+        BodyView::Dive => dive::render(frame, right, app, theme),
+    }
     render_status(frame, status, app, theme);
     render_hints(frame, hints, app, theme);
     match &app.mode {
-        // The overlay may cover the status line too: at 80×24 it needs every row.
-        Mode::Help => help::render(frame, body.union(status), theme),
-        Mode::EditValue { .. } | Mode::SavePath { .. } | Mode::ConfirmQuit => {
+        // The overlay may cover the title and the status line too: at 80×24 it needs every
+        // row but the hints.
+        Mode::Help => help::render(frame, title.union(body).union(status), theme),
+        Mode::EditValue { .. }
+        | Mode::SavePath { .. }
+        | Mode::SheetPath { .. }
+        | Mode::ConfirmQuit => {
             render_prompt(frame, body, app, theme);
         }
         Mode::Normal => {}
@@ -91,32 +108,46 @@ pub(crate) fn pane<'a>(title: impl Into<Line<'a>>, focused: bool, theme: Theme) 
         .title_style(theme.title())
 }
 
-/// The top line: program, mission, depth, file and the modified mark.
+/// The top line: program, mission, depth, file and the modified mark on the left, the model in
+/// use on the right. The model and the depth are always shown; when the line is short the
+/// file goes first, then the program's name, then the mission's name is shortened.
 fn render_title(frame: &mut Frame, area: Rect, app: &App, theme: Theme) {
-    let mut spans = vec![
-        Span::styled(" lander", theme.title()),
-        Span::raw(format!(
-            " · {} · {} m · {}",
-            app.mission.name,
-            app.value_text(super::app::Field::Depth),
-            app.source.display_name()
-        )),
-    ];
-    if app.modified() {
-        spans.push(Span::styled(" · * unsaved", theme.warn()));
-    }
-    let scale = app.mission.drag.scale;
-    let model = if scale == 1.0 {
-        " model: paper".to_string()
-    } else {
-        format!(" model: drag ×{scale}")
+    let model = format!("model: {} ", app.derived.model_label);
+    let model_width = model.chars().count();
+    let room = usize::from(area.width).saturating_sub(model_width + 1);
+    let depth = format!("{} m", app.value_text(super::app::Field::Depth));
+    let file = app.source.display_name();
+    let left = |with_lander: bool, name: &str, with_file: bool| {
+        let mut spans = Vec::new();
+        if with_lander {
+            spans.push(Span::styled(" lander", theme.title()));
+            spans.push(Span::raw(" ·"));
+        }
+        spans.push(Span::raw(format!(" {name} · {depth}")));
+        if with_file {
+            spans.push(Span::raw(format!(" · {file}")));
+        }
+        if app.modified() {
+            spans.push(Span::styled(" · * unsaved", theme.warn()));
+        }
+        spans
     };
-    let used: usize = spans.iter().map(Span::width).sum();
-    let room = usize::from(area.width).saturating_sub(used);
-    if room > model.chars().count() {
-        spans.push(Span::raw(" ".repeat(room - model.chars().count() - 1)));
-        spans.push(Span::styled(model, theme.dim()));
-    }
+    let width = |spans: &[Span]| spans.iter().map(Span::width).sum::<usize>();
+    let name = app.mission.name.as_str();
+    let mut spans = [(true, true), (true, false), (false, false)]
+        .into_iter()
+        .map(|(l, f)| left(l, name, f))
+        .find(|s| width(s) <= room)
+        .unwrap_or_else(|| {
+            // Shorten the mission's name until the line fits.
+            let bare = width(&left(false, "", false));
+            let keep = room.saturating_sub(bare + 1);
+            let short: String = name.chars().take(keep).collect();
+            left(false, &format!("{short}…"), false)
+        });
+    let used = width(&spans);
+    spans.push(Span::raw(" ".repeat(room.saturating_sub(used) + 1)));
+    spans.push(Span::styled(model, theme.dim()));
     frame.render_widget(Paragraph::new(Line::from(spans)), area);
 }
 
@@ -133,12 +164,13 @@ fn render_status(frame: &mut Frame, area: Rect, app: &App, theme: Theme) {
                 (Some(e), _) => format!("dive log not loaded: {e}"),
                 (None, []) => "no dive log named by the mission".to_string(),
                 (None, logs) => format!(
-                    "log: {}",
+                    "log {}",
                     logs.iter()
-                        .map(|l| {
+                        .zip(&app.derived.log_rms_m)
+                        .map(|(l, rms)| {
                             let last_min = l.points.last().map_or(0.0, |p| p.t_s / 60.0);
                             format!(
-                                "{}, {} fixes, last fix {last_min:.0} min",
+                                "{}: {} fixes to {last_min:.0} min, RMS {rms:.0} m",
                                 l.name,
                                 l.points.len()
                             )
@@ -147,13 +179,14 @@ fn render_status(frame: &mut Frame, area: Rect, app: &App, theme: Theme) {
                         .join("; ")
                 ),
             };
-            Line::from(Span::styled(
-                format!(
-                    " {log} · water {} kg/m³",
+            let water = match app.mission.water.model {
+                crate::mission::dive::WaterModel::Constant => format!(
+                    "water {} kg/m³",
                     app.mission.environment.water_density_kg_m3
                 ),
-                theme.dim(),
-            ))
+                crate::mission::dive::WaterModel::Teos10 => "water TEOS-10".to_string(),
+            };
+            Line::from(Span::styled(format!(" {log} · {water}"), theme.dim()))
         }
     };
     frame.render_widget(Paragraph::new(line), area);
@@ -230,6 +263,27 @@ fn render_prompt(frame: &mut Frame, area: Rect, app: &App, theme: Theme) {
             ]));
             lines.push(Line::from(Span::styled(
                 format!("now {} {unit}", app.value_text(*field)),
+                theme.dim(),
+            )));
+            if let Some(e) = error {
+                lines.push(Line::from(Span::styled(
+                    format!("{} {e}", super::theme::FAIL_SYMBOL),
+                    theme.fail(),
+                )));
+            }
+        }
+        Mode::SheetPath { input, error, .. } => {
+            title = " Write the pre-dive sheet (HTML) ".to_string();
+            lines.push(Line::from(vec![
+                Span::raw("Path "),
+                Span::styled(format!("{input}_"), theme.title()),
+            ]));
+            lines.push(Line::from(Span::styled(
+                format!("for the design shown, model: {}", app.derived.model_label),
+                theme.dim(),
+            )));
+            lines.push(Line::from(Span::styled(
+                "a relative path starts in the folder lander was started in",
                 theme.dim(),
             )));
             if let Some(e) = error {
