@@ -200,3 +200,25 @@ fn table_3_ramp_runs_give_the_papers_added_mass() {
     let g = coeffs::fit_added_mass(&shipped, "table3-added-mass.csv").unwrap();
     assert!((g.added_mass_kg - f.added_mass_kg).abs() < 0.01);
 }
+
+/// The comparison runs through the mission's water column, like every other prediction: the
+/// sea-water mission's model depths are those of `physics::simulate` on that mission.
+#[test]
+fn comparison_follows_the_water_column() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let (sea, source) = lander::mission::load(Some(
+        &root.join("missions/western-pacific-2021-seawater.toml"),
+    ))
+    .expect("sea-water mission loads");
+    let log = lander::divelog::load_for_mission(&sea, &source).expect("log")[0].clone();
+    let depths = lander::calibrate::compare::model_depths_m(&sea, &sea.design, 5133.0, &log);
+    let descent = lander::physics::simulate(&sea, &sea.design, 5133.0, 1.0);
+    for (p, d) in log.points.iter().zip(&depths) {
+        let direct = lander::calibrate::compare::depth_at_m(&descent.samples, p.t_s);
+        assert!((d - direct).abs() < 0.5, "t {} s: {d} vs {direct}", p.t_s);
+    }
+    let paper = lander::mission::embedded();
+    let rms_sea = lander::calibrate::compare::log_rms_m(&sea, &sea.design, 5133.0, &log);
+    let rms_paper = lander::calibrate::compare::log_rms_m(&paper, &paper.design, 5133.0, &log);
+    assert!(rms_sea > rms_paper + 100.0, "{rms_sea} vs {rms_paper}");
+}

@@ -197,11 +197,11 @@ pub fn model_descent_until(
     depth_m: f64,
     until_s: f64,
 ) -> Descent {
-    let heave = physics::lander::Heave::new(mission, design);
     let limit_s = mission.simulation.max_time_h * 3600.0;
-    physics::descent::simulate(
-        &heave,
-        mission.simulation.tolerance,
+    // Through the mission's water column, like every other prediction.
+    physics::simulate_with(
+        mission,
+        design,
         &physics::SimOptions {
             depth_m,
             max_time_s: limit_s.min(until_s.max(0.0) + 2.0 * MODEL_SAMPLE_INTERVAL_S),

@@ -32,13 +32,22 @@ pub fn simulate(
     depth_m: f64,
     sample_interval_s: f64,
 ) -> Descent {
-    let opts = options(mission, depth_m, sample_interval_s);
+    simulate_with(
+        mission,
+        design,
+        &options(mission, depth_m, sample_interval_s),
+    )
+}
+
+/// Like [`simulate`] with explicit options (e.g. a shorter time limit: a comparison with a dive
+/// log needs the descent only as far as the log's last fix).
+pub fn simulate_with(mission: &Mission, design: &Design, opts: &SimOptions) -> Descent {
     if dive::is_paper_model(mission) {
         let heave = lander::Heave::new(mission, design);
-        descent::simulate(&heave, mission.simulation.tolerance, &opts)
+        descent::simulate(&heave, mission.simulation.tolerance, opts)
     } else {
         let heave = dive::DiveHeave::new(mission, design, water::column(mission));
-        descent::simulate(&heave, mission.simulation.tolerance, &opts)
+        descent::simulate(&heave, mission.simulation.tolerance, opts)
     }
 }
 
