@@ -172,6 +172,19 @@ fn normal_pair(rng: &mut ChaCha8Rng) -> (f64, f64) {
     (r * a.cos(), r * a.sin())
 }
 
+/// Time from rest to reach a depth whose steady passage takes `steady_s`, s, for a start-up
+/// time constant `tau_s` = M/(D_q·v_t): the closed form of a constant-force start,
+/// z = v_t·τ·ln cosh(t/τ), gives t = τ·acosh(exp(steady/τ)) = steady + τ·ln(1 + sqrt(1 −
+/// e^(−2·steady/τ))). It is 0 at the surface and steady + τ·ln 2 once the transient is over
+/// (a few τ, seconds here).
+fn from_rest_s(steady_s: f64, tau_s: f64) -> f64 {
+    if tau_s > 0.0 && steady_s.is_finite() {
+        steady_s + tau_s * (1.0 + (1.0 - (-2.0 * steady_s / tau_s).exp()).max(0.0).sqrt()).ln()
+    } else {
+        steady_s
+    }
+}
+
 /// 1/v for the terminal velocity under force `f` with drag `q·v² + l·v`.
 #[inline]
 fn inverse_speed(f: f64, q: f64, l: f64) -> f64 {
@@ -215,8 +228,14 @@ impl Prepared<'_> {
             sum += grid.weight_m[i] * inv;
             if level < BAND_LEVELS && self.band_nodes[level] == i {
                 // Simpson's partial sum up to an even node counts that node once, not twice.
-                let end_correction = if i == 0 || i + 1 == n { 0.0 } else { h3 * inv };
-                out.band_s[level] = sum - end_correction;
+                // At the surface no distance has been covered yet.
+                out.band_s[level] = if i == 0 {
+                    0.0
+                } else if i + 1 == n {
+                    sum
+                } else {
+                    sum - h3 * inv
+                };
                 level += 1;
             }
             last_f = f;
@@ -224,10 +243,10 @@ impl Prepared<'_> {
         out.sinks = sinks;
         if sinks && q > 0.0 {
             let f0 = self.g * law.at(grid.density_kg_m3[0] + d_rho, 0.0);
-            let lag = mass / (q / inverse_speed(f0, q, l)) * std::f64::consts::LN_2;
-            out.descent_time_s = sum + lag;
+            let tau_s = mass / (q / inverse_speed(f0, q, l));
+            out.descent_time_s = from_rest_s(sum, tau_s);
             for b in &mut out.band_s {
-                *b += lag;
+                *b = from_rest_s(*b, tau_s);
             }
             out.landing_velocity_m_s = 1.0 / inverse_speed(last_f, q, l);
         }

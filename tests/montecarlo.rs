@@ -79,22 +79,33 @@ fn quasi_steady_evaluation_agrees_with_the_full_simulation() {
         let last = mc.band.last().expect("band");
         assert_eq!(last.depth_m, 5133.0);
         assert!((last.time_s.p50 / 3600.0 - q.p50).abs() < 1e-9);
-        // The band at mid-depth matches the simulation's time at that depth.
-        let mid = &mc.band[10];
-        let t_mid = d
-            .samples
-            .windows(2)
-            .find(|w| w[1].depth_m >= mid.depth_m)
-            .map(|w| {
-                let u = (mid.depth_m - w[0].depth_m) / (w[1].depth_m - w[0].depth_m);
-                w[0].t_s + u * (w[1].t_s - w[0].t_s)
-            })
-            .expect("reaches mid-depth");
-        assert!(
-            (mid.time_s.p50 - t_mid).abs() / t_mid < 1e-3,
-            "{} vs {t_mid}",
-            mid.time_s.p50
+        // The band starts at the surface at t = 0 and matches the simulation's time at every
+        // level (to a second, or 1e-3 relative at depth).
+        assert_eq!(mc.band[0].depth_m, 0.0);
+        assert_eq!(
+            mc.band[0].time_s.p50, 0.0,
+            "{}: no time to reach the surface",
+            m.name
         );
+        for level in &mc.band[1..] {
+            let t_sim = d
+                .samples
+                .windows(2)
+                .find(|w| w[1].depth_m >= level.depth_m)
+                .map(|w| {
+                    let u = (level.depth_m - w[0].depth_m) / (w[1].depth_m - w[0].depth_m);
+                    w[0].t_s + u * (w[1].t_s - w[0].t_s)
+                })
+                .expect("reaches the level");
+            let err = (level.time_s.p50 - t_sim).abs();
+            assert!(
+                err < 1.0_f64.max(1e-3 * t_sim),
+                "{} at {} m: {} vs {t_sim}",
+                m.name,
+                level.depth_m,
+                level.time_s.p50
+            );
+        }
     }
 }
 
