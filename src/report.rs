@@ -244,6 +244,17 @@ fn checks(s: &Sheet) -> Vec<[String; 6]> {
     rows
 }
 
+/// The ascent sentence shared by both page formats.
+fn ascent_line(s: &Sheet) -> String {
+    let a = &s.plan.ascent;
+    format!(
+        "After release: lift {:.1} kg, ascent {}, {} to the surface.",
+        a.lift_at_seabed_kg,
+        num(a.velocity_m_s, 3, "m/s"),
+        num(a.time_h, 2, "h")
+    )
+}
+
 fn drift_lines(s: &Sheet) -> Vec<String> {
     match s.plan.drift {
         None => vec!["No current profile in the mission: drift not estimated.".to_string()],
@@ -541,17 +552,7 @@ fn html(s: &Sheet) -> String {
         h.push_str("</ul>\n");
     }
     h.push_str("<h2>Ascent and drift</h2>\n<ul>\n");
-    let a = &s.plan.ascent;
-    let _ = writeln!(
-        h,
-        "<li>{}</li>",
-        e(&format!(
-            "After release: lift {:.1} kg, ascent {}, {} to the surface.",
-            a.lift_at_seabed_kg,
-            num(a.velocity_m_s, 3, "m/s"),
-            num(a.time_h, 2, "h")
-        ))
-    );
+    let _ = writeln!(h, "<li>{}</li>", e(&ascent_line(s)));
     for l in drift_lines(s) {
         let _ = writeln!(h, "<li>{}</li>", e(&l));
     }
@@ -635,17 +636,7 @@ fn markdown(s: &Sheet) -> String {
     for w in &s.assessment.warnings {
         let _ = writeln!(m, "- warning: {}", e(&w.to_string()));
     }
-    let a = &s.plan.ascent;
-    let _ = writeln!(
-        m,
-        "\n## Ascent and drift\n\n- {}",
-        e(&format!(
-            "After release: lift {:.1} kg, ascent {}, {} to the surface.",
-            a.lift_at_seabed_kg,
-            num(a.velocity_m_s, 3, "m/s"),
-            num(a.time_h, 2, "h")
-        ))
-    );
+    let _ = writeln!(m, "\n## Ascent and drift\n\n- {}", e(&ascent_line(s)));
     for l in drift_lines(s) {
         let _ = writeln!(m, "- {}", e(&l));
     }
