@@ -1,6 +1,8 @@
 //! Does the mission's model agree with its own dive logs? When it misses a logged landing by
-//! more than [`MISS_FRACTION`], every front end says so in one line with the calibrated figure
-//! beside it (issue 11 item 6): `simulate`, `check`, the pre-dive sheet and the planner.
+//! more than [`MISS_FRACTION`], every front end says so in one line naming the logged dive, with
+//! the calibrated figure beside it, and shows the prediction of the calibrated model for the
+//! design at hand next to the mission's own ([`beside`]): `simulate`, `check`, the pre-dive
+//! sheet and the planner.
 //!
 //! Pure: the logs come in parsed. Each log is simulated with its own dive (the design and depth
 //! of its `# dive:` line, else the mission's), so the verdict does not depend on the design
@@ -12,7 +14,8 @@
 use super::compare;
 use super::fit::{Dive, FitKind, Parameter};
 use crate::divelog::DiveLog;
-use crate::mission::Mission;
+use crate::mission::{Design, Mission};
+use crate::physics::{self, Assessment, Descent};
 
 /// A model that misses a logged landing by more than this fraction is flagged.
 pub const MISS_FRACTION: f64 = 0.10;
@@ -28,6 +31,12 @@ pub struct CalibratedFigure {
     pub landing_min: f64,
     /// The calibrated model's RMS depth error at the logs' fixes, m.
     pub rms_m: f64,
+    /// The parameter fitted (the first, for a two-parameter fit).
+    pub parameter: Parameter,
+    /// Its fitted value, in the parameter's unit ([`Parameter::unit`]).
+    pub fitted_value: f64,
+    /// The mission with the fitted values: the calibrated model.
+    pub mission: Mission,
 }
 
 /// A model that misses one of its logs.
@@ -35,6 +44,10 @@ pub struct CalibratedFigure {
 pub struct LogMiss {
     /// The log's name.
     pub log: String,
+    /// The design of the logged dive (its `# dive:` line, else the mission's).
+    pub log_design: Design,
+    /// The water depth of the logged dive, m.
+    pub log_depth_m: f64,
     /// The model's landing for the logged dive, min; `None` when it does not land.
     pub model_landing_min: Option<f64>,
     /// The landing the log shows, min.
@@ -69,9 +82,31 @@ impl LogMiss {
             None => "no calibration fits the log".to_string(),
         };
         format!(
-            "the model misses its dive log {}: it {model}; {calibrated}",
-            self.log
+            "the model misses its dive log {} ({}): for that dive it {model}; {calibrated}",
+            self.log,
+            self.log_dive()
         )
+    }
+
+    /// The logged dive in words: `5 spheres, ballast 392.0 kg, plate 0.96 m², 5133 m`.
+    pub fn log_dive(&self) -> String {
+        let d = &self.log_design;
+        format!(
+            "{} spheres, ballast {:.1} kg, plate {:.2} m², {:.0} m",
+            d.spheres, d.ballast_kg, d.plate_area_m2, self.log_depth_m
+        )
+    }
+
+    /// Whether `design` at `depth_m` is the logged dive.
+    pub fn is_log_dive(&self, design: &Design, depth_m: f64) -> bool {
+        *design == self.log_design && depth_m == self.log_depth_m
+    }
+
+    /// The calibrated column's heading: `calibrated to sea-trial-2021.csv, drag scale 0.4507`.
+    pub fn calibrated_label(&self) -> Option<String> {
+        self.calibrated
+            .as_ref()
+            .map(|c| format!("calibrated to {}, {}", self.log, c.value))
     }
 
     /// A shorter line for the planner's 80 columns (70 characters for a log name of 18).
@@ -83,10 +118,75 @@ impl LogMiss {
             format!("; calibrated {:.0}", c.landing_min)
         });
         format!(
-            "model misses {}: {model} vs {:.0} min{calibrated}",
-            self.log, self.observed_landing_min
+            "model misses {} ({:.0} kg dive): {model} vs {:.0} min{calibrated}",
+            self.log, self.log_design.ballast_kg, self.observed_landing_min
         )
     }
+}
+
+/// The calibrated model's prediction for one design, to show beside the mission's own.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Beside {
+    /// The column's heading ([`LogMiss::calibrated_label`]).
+    pub label: String,
+    /// The calibrated model's checks and steady figures (Eq. 11, 12, 14-16).
+    pub assessment: Assessment,
+    /// The calibrated model's descent from rest (Eq. 3).
+    pub descent: Descent,
+}
+
+impl Beside {
+    /// Whether the calibrated model's verdict (every check passes, or not) differs from
+    /// `mission`'s, the mission's model's assessment of the same design.
+    pub fn verdict_differs(&self, mission: &Assessment) -> bool {
+        self.assessment.feasible() != mission.feasible()
+    }
+
+    /// The calibrated landing from rest, min; `None` when it does not land.
+    pub fn landing_min(&self) -> Option<f64> {
+        self.descent.outcome.landing_time_s().map(|t| t / 60.0)
+    }
+}
+
+/// The calibrated model's prediction for `design` at `depth_m`, sampled every
+/// `sample_interval_s` s: one assessment and one descent simulation, so cheap enough for every
+/// keystroke (the fit itself is in [`check`], done once per mission and logs). `None` when no
+/// calibration fits the logs.
+pub fn beside(
+    miss: &LogMiss,
+    design: &Design,
+    depth_m: f64,
+    sample_interval_s: f64,
+) -> Option<Beside> {
+    let c = miss.calibrated.as_ref()?;
+    let model = physics::Model::new(&c.mission);
+    Some(Beside {
+        label: miss.calibrated_label()?,
+        assessment: physics::assess(&model, design, depth_m),
+        descent: physics::simulate(&model, design, depth_m, sample_interval_s),
+    })
+}
+
+/// Calibrated missions shipped with lander in `missions/`: the model fingerprint of the
+/// mission each was calibrated from, and its path. Kept current by a test that loads them.
+pub const SHIPPED_CALIBRATED: [(&str, &str); 2] = [
+    (
+        "1591718359add2af",
+        "missions/western-pacific-2021-calibrated.toml",
+    ),
+    (
+        "43922bab62e6a701",
+        "missions/western-pacific-2021-seawater-calibrated.toml",
+    ),
+];
+
+/// The shipped calibrated mission made from `mission`'s model, if there is one.
+pub fn shipped_calibrated(mission: &Mission) -> Option<&'static str> {
+    let fingerprint = mission.model_fingerprint();
+    SHIPPED_CALIBRATED
+        .iter()
+        .find(|(f, _)| *f == fingerprint)
+        .map(|(_, path)| *path)
 }
 
 /// The dives `logs` record, with the mission's design and site depth where a log is silent.
@@ -131,10 +231,15 @@ pub fn check(mission: &Mission, logs: &[DiveLog]) -> Option<LogMiss> {
                 value,
                 landing_min: c.dives.get(k)?.after.model_landing_min?,
                 rms_m: c.rms_after_m(),
+                parameter: p,
+                fitted_value: c.value(p),
+                mission: c.mission,
             })
         });
     Some(LogMiss {
         log: dives[k].log.name.clone(),
+        log_design: dives[k].design,
+        log_depth_m: dives[k].depth_m,
         model_landing_min: cmp.model_landing_min,
         observed_landing_min,
         miss_fraction,
@@ -171,14 +276,15 @@ mod tests {
         let line = miss.line();
         assert!(
             line.starts_with(
-                "the model misses its dive log sea-trial-2021.csv: it lands after 147.9 min, \
-                 the log after 96.3 (+54 %); calibrated ("
+                "the model misses its dive log sea-trial-2021.csv (5 spheres, ballast 392.0 kg, \
+                 plate 0.96 m², 5133 m): for that dive it lands after 147.9 min, the log after \
+                 96.3 (+54 %); calibrated ("
             ),
             "{line}"
         );
         assert_eq!(
             miss.short_line(),
-            "model misses sea-trial-2021.csv: lands 148 vs 96 min; calibrated 99"
+            "model misses sea-trial-2021.csv (392 kg dive): lands 148 vs 96 min; calibrated 99"
         );
         assert!(
             line.contains(

@@ -572,6 +572,11 @@ pub fn log_miss(resolved: &Resolved) -> Option<calibrate::miss::LogMiss> {
 /// report, so JSON and captures stay as they are).
 pub fn warn_log_miss(resolved: &Resolved) {
     if let Some(miss) = log_miss(resolved) {
-        eprintln!("lander: warning: {}", miss.line());
+        warn_miss(&miss);
     }
+}
+
+/// Prints `miss`'s line as a warning on standard error.
+pub fn warn_miss(miss: &calibrate::miss::LogMiss) {
+    eprintln!("lander: warning: {}", miss.line());
 }

@@ -33,16 +33,25 @@ struct CheckReport<'a> {
     warnings: Vec<String>,
     #[serde(skip_serializing_if = "Option::is_none")]
     deck: Option<crate::deck::DesignDeck>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    calibrated: Option<output::CalibratedColumn>,
 }
 
 /// Runs `check`: exit 0 when every check passes, 1 when any fails.
 pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
     let r = args.design.resolve()?;
-    super::calibrate::warn_log_miss(&r);
+    let miss = super::calibrate::log_miss(&r);
+    if let Some(m) = &miss {
+        super::calibrate::warn_miss(m);
+    }
     let a = physics::assess(&physics::Model::new(&r.mission), &r.design, r.depth_m);
     a.sane().map_err(CliError::Usage)?;
+    let calibrated = miss
+        .as_ref()
+        .and_then(|m| output::calibrated_column(&r, m, &a));
     let rows: Vec<CheckRow> = a.checks.iter().map(CheckRow::from).collect();
-    let mut warnings: Vec<String> = a.warnings.iter().map(ToString::to_string).collect();
+    let mut warnings: Vec<String> = miss.iter().map(|m| m.line()).collect();
+    warnings.extend(a.warnings.iter().map(ToString::to_string));
     if let Some(d) = crate::ctd::water::deep_water(&r.mission, &r.design, r.depth_m) {
         warnings.push(d.warning());
     }
@@ -58,18 +67,25 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
                 r.design.plate_area_m2,
                 r.depth_m
             );
-            for l in output::check_lines(&rows) {
+            for l in output::check_lines_beside(&rows, calibrated.as_ref()) {
                 s.push_str(&format!("  {l}\n"));
             }
             s.push_str(&output::summary_line(&rows));
             s.push('\n');
+            if let Some(c) = &calibrated {
+                s.push_str(&format!("  {}\n", c.verdict_line()));
+                if let Some(l) = c.shipped_line() {
+                    s.push_str(&format!("  {l}\n"));
+                }
+            }
             if let Some(d) = &deck {
                 for l in crate::deck::text_block(d) {
                     s.push_str(&l);
                     s.push('\n');
                 }
             }
-            for w in &warnings {
+            // The log-miss warning is on standard error already.
+            for w in warnings.iter().skip(usize::from(miss.is_some())) {
                 s.push_str(&format!("warning: {w}\n"));
             }
             s
@@ -85,6 +101,7 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
                 feasible,
                 warnings,
                 deck,
+                calibrated,
             };
             serde_json::to_string_pretty(&report).map_err(|e| CliError::Output(e.to_string()))?
                 + "\n"

@@ -46,6 +46,23 @@ pub struct DeckCheck {
     pub margin: f64,
     /// Whether it passes.
     pub pass: bool,
+    /// A depth rating that is still the placeholder `lander migrate` writes (the site depth):
+    /// not a data-sheet figure, so the check proves nothing until it is replaced.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub placeholder: bool,
+}
+
+impl DeckCheck {
+    /// Whether the check may be counted as passed: it passes and is not a placeholder.
+    pub fn holds(&self) -> bool {
+        self.pass && !self.placeholder
+    }
+}
+
+/// Whether a component's `rating_m` is the placeholder `lander migrate` writes for schema-1
+/// files, which have no ratings: the mission's site depth exactly ([`super::migrate`]).
+pub fn is_placeholder_rating(mission: &Mission, rating_m: f64) -> bool {
+    rating_m == mission.site.depth_m
 }
 
 /// Lift at the surface after release, kg, with the top sphere half out of the water: the
@@ -82,6 +99,7 @@ pub fn depth_ratings(budget: &Budget, depth_m: f64, safety_factor: f64) -> Vec<D
                 limit,
                 margin,
                 pass: margin >= 0.0,
+                placeholder: false,
             }
         })
         .collect()
@@ -102,6 +120,7 @@ pub fn safe_working_load(
         limit: swl,
         margin: swl - air,
         pass: air <= swl,
+        placeholder: false,
     })
 }
 
@@ -120,6 +139,7 @@ pub fn surface_lift(
         limit: 0.0,
         margin: lift,
         pass: lift > 0.0,
+        placeholder: false,
     }
 }
 
@@ -138,7 +158,10 @@ pub fn all(
         .into_iter()
         .zip(&budget.parts)
         .filter(|(_, p)| p.role != Role::Sphere || design.spheres > 0)
-        .map(|(c, _)| c)
+        .map(|(mut c, p)| {
+            c.placeholder = is_placeholder_rating(mission, p.depth_rating_m);
+            c
+        })
         .collect();
     checks.extend(safe_working_load(budget, design, safe_working_load_kg));
     checks.push(surface_lift(mission, budget, design, rho0));

@@ -85,9 +85,39 @@ pub struct DesignDeck {
 }
 
 impl DesignDeck {
-    /// Whether every deck check passes.
+    /// Whether the deck is ready: every deck check passes on real figures (no placeholder
+    /// depth rating) and, with an inventory, the inventory can build the design.
     pub fn feasible(&self) -> bool {
-        self.checks.iter().all(|c| c.pass)
+        self.checks.iter().all(checks::DeckCheck::holds) && self.not_buildable.is_none()
+    }
+
+    /// The deck's verdict line: `DECK READY: all 5 deck checks pass`, or what stops it.
+    pub fn verdict(&self) -> String {
+        let fails = self.checks.iter().filter(|c| !c.pass).count();
+        let placeholders = self
+            .checks
+            .iter()
+            .filter(|c| c.pass && c.placeholder)
+            .count();
+        let mut why = Vec::new();
+        match fails {
+            0 => {}
+            1 => why.push("1 deck check fails".to_string()),
+            n => why.push(format!("{n} deck checks fail")),
+        }
+        match placeholders {
+            0 => {}
+            1 => why.push("1 depth rating is a placeholder".to_string()),
+            n => why.push(format!("{n} depth ratings are placeholders")),
+        }
+        if self.not_buildable.is_some() {
+            why.push("the inventory cannot build it".to_string());
+        }
+        if why.is_empty() {
+            format!("DECK READY: all {} deck checks pass", self.checks.len())
+        } else {
+            format!("DECK NOT READY: {}", why.join("; "))
+        }
     }
 }
 
@@ -147,16 +177,20 @@ pub fn design_deck(
     })
 }
 
+/// What a placeholder depth rating is, said beside it.
+pub const PLACEHOLDER_NOTE: &str =
+    "the site depth `lander migrate` wrote, not a rating: replace it from the data sheet";
+
 /// The deck checks as text lines, like the paper's (`✓ PASS ...  margin +x unit`).
 pub fn check_lines(d: &DesignDeck) -> Vec<String> {
     d.checks
         .iter()
         .map(|c| {
             let unit = c.kind.unit();
-            let (mark, word) = if c.pass {
-                ("✓", "PASS")
-            } else {
-                ("✗", "FAIL")
+            let (mark, word) = match (c.pass, c.placeholder) {
+                (false, _) => ("✗", "FAIL"),
+                (true, true) => ("?", "PLACEHOLDER"),
+                (true, false) => ("✓", "PASS"),
             };
             let rel = match c.kind {
                 checks::DeckCheckKind::DepthRating => ">=",
@@ -164,10 +198,15 @@ pub fn check_lines(d: &DesignDeck) -> Vec<String> {
                 checks::DeckCheckKind::SurfaceLift => ">",
             };
             let d = if unit == "m" { 0 } else { 1 };
-            format!(
+            let line = format!(
                 "  {mark} {word}  {}  {:.d$} {unit} {rel} {:.d$} {unit}   margin {:+.d$} {unit}",
                 c.name, c.value, c.limit, c.margin
-            )
+            );
+            if c.placeholder {
+                format!("{line}\n      ({PLACEHOLDER_NOTE})")
+            } else {
+                line
+            }
         })
         .collect()
 }
@@ -191,12 +230,7 @@ pub fn loading_lines(lines: &[inventory::LoadingLine]) -> Vec<String> {
 pub fn text_block(d: &DesignDeck) -> Vec<String> {
     let mut out = vec![String::new(), "Deck checks".to_string()];
     out.extend(check_lines(d));
-    let fails = d.checks.iter().filter(|c| !c.pass).count();
-    out.push(match fails {
-        0 => format!("DECK READY: all {} deck checks pass", d.checks.len()),
-        1 => "DECK NOT READY: 1 deck check fails".to_string(),
-        n => format!("DECK NOT READY: {n} deck checks fail"),
-    });
+    out.push(d.verdict());
     out.push(format!(
         "Weight in air             {:.1} kg",
         d.weight_in_air_kg
@@ -225,8 +259,17 @@ pub fn sheet_check_rows(d: &DesignDeck) -> Vec<[String; 6]> {
                 checks::DeckCheckKind::SurfaceLift => (1, ">"),
             };
             [
-                if c.pass { "✓ PASS" } else { "✗ FAIL" }.to_string(),
-                c.name.clone(),
+                match (c.pass, c.placeholder) {
+                    (false, _) => "✗ FAIL",
+                    (true, true) => "? PLACEHOLDER",
+                    (true, false) => "✓ PASS",
+                }
+                .to_string(),
+                if c.placeholder {
+                    format!("{}: placeholder, {PLACEHOLDER_NOTE}", c.name)
+                } else {
+                    c.name.clone()
+                },
                 format!("{:.dec$} {unit}", c.value),
                 format!("{rel} {:.dec$} {unit}", c.limit),
                 format!("{:+.dec$} {unit}", c.margin),
