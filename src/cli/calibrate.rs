@@ -561,11 +561,16 @@ pub fn run(args: &CalibrateArgs) -> Result<ExitCode, CliError> {
 /// [`calibrate::miss::MISS_FRACTION`] in landing time ([`calibrate::miss::check`]). Logs that
 /// cannot be read are passed over here (`lander compare` reports them).
 pub fn log_miss(resolved: &Resolved) -> Option<calibrate::miss::LogMiss> {
+    calibrate::miss::check(&resolved.mission, &mission_logs(resolved))
+}
+
+/// The resolved mission's `site.dive_logs`, read; none when it names none or one cannot be
+/// read (`lander compare` reports that).
+pub fn mission_logs(resolved: &Resolved) -> Vec<divelog::DiveLog> {
     if resolved.mission.site.dive_logs.is_empty() {
-        return None;
+        return Vec::new();
     }
-    let logs = divelog::load_for_mission(&resolved.mission, &resolved.source).ok()?;
-    calibrate::miss::check(&resolved.mission, &logs)
+    divelog::load_for_mission(&resolved.mission, &resolved.source).unwrap_or_default()
 }
 
 /// Prints [`log_miss`]'s line as a warning on standard error (standard output keeps the

@@ -412,7 +412,10 @@ fn signed(value: Option<f64>, decimals: usize) -> String {
 
 /// The check lines, one per check, e.g. `✓ PASS  descent time   2.46 h <= 3.00 h   margin +0.54 h`;
 /// with a calibrated column, a heading line first and the calibrated model's cell on each.
-pub fn check_lines_beside(checks: &[CheckRow], calibrated: Option<&CalibratedColumn>) -> Vec<String> {
+pub fn check_lines_beside(
+    checks: &[CheckRow],
+    calibrated: Option<&CalibratedColumn>,
+) -> Vec<String> {
     let lines = check_lines(checks);
     let Some(cal) = calibrated else {
         return lines;
@@ -612,12 +615,24 @@ pub fn text(r: &Report) -> String {
     for (label, value) in rows {
         line(format!("{label:<26}{value}"));
     }
+    if let Some(c) = &r.calibrated {
+        line(String::new());
+        for l in beside_table(r, c) {
+            line(l);
+        }
+    }
     line(String::new());
     line("Checks".to_string());
-    for l in check_lines(&r.checks) {
+    for l in check_lines_beside(&r.checks, r.calibrated.as_ref()) {
         line(format!("  {l}"));
     }
     line(summary_line(&r.checks));
+    if let Some(c) = &r.calibrated {
+        line(format!("  {}", c.verdict_line()));
+        if let Some(l) = c.shipped_line() {
+            line(format!("  {l}"));
+        }
+    }
     if let Some(deck) = &r.deck {
         for l in crate::deck::text_block(deck) {
             line(l);
@@ -631,6 +646,56 @@ pub fn text(r: &Report) -> String {
     for w in &r.warnings {
         line(format!("warning: {w}"));
     }
+    out
+}
+
+/// The mission's model and the calibrated one side by side: the figures that change with the
+/// calibration, and the verdict of each.
+pub fn beside_table(r: &Report, c: &CalibratedColumn) -> Vec<String> {
+    let rows = [
+        (
+            "Terminal velocity",
+            opt(r.terminal_velocity_m_s, 3, "m/s"),
+            opt(c.terminal_velocity_m_s, 3, "m/s"),
+        ),
+        (
+            "Descent time (steady)",
+            opt(r.descent_time_h, 2, "h"),
+            opt(c.descent_time_h, 2, "h"),
+        ),
+        (
+            "Descent time (from rest)",
+            opt(r.simulated_descent_time_h, 2, "h"),
+            opt(c.simulated_descent_time_h, 2, "h"),
+        ),
+        (
+            "Subsidence",
+            opt(r.subsidence_mm, 1, "mm"),
+            opt(c.subsidence_mm, 1, "mm"),
+        ),
+        (
+            "Log's dive, landing",
+            c.model_landing_min
+                .map_or_else(|| "does not land".to_string(), |t| format!("{t:.1} min")),
+            format!(
+                "{:.1} min (the log: {:.1} min)",
+                c.calibrated_landing_min, c.observed_landing_min
+            ),
+        ),
+    ];
+    let mut out = vec![format!(
+        "{:<26}{:<20}{}",
+        "Prediction", "mission's model", c.label
+    )];
+    out.extend(
+        rows.iter()
+            .map(|(label, a, b)| format!("{label:<26}{a:<20}{b}")),
+    );
+    let d = &c.log_dive;
+    out.push(format!(
+        "{:<26}(the log's dive: {} spheres, ballast {:.1} kg, plate {:.2} m², {:.0} m)",
+        "", d.spheres, d.ballast_kg, d.plate_area_m2, d.depth_m
+    ));
     out
 }
 

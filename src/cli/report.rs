@@ -41,10 +41,10 @@ pub struct ReportArgs {
     /// Hours on the seabed before release (0-1000). Default: the mission's plan, if any.
     #[arg(long, value_name = "H", allow_negative_numbers = true)]
     pub release_after: Option<f64>,
-    /// Monte Carlo samples for the uncertainty columns (1-1000000; about 210 bytes of memory a
-    /// sample, so at most about 210 MB). Default: 10000 when the
-    /// mission declares an `[uncertainty]` table, none otherwise.
-    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = super::values::samples)]
+    /// Monte Carlo samples for the uncertainty columns (0-1000000; about 210 bytes of memory a
+    /// sample, so at most about 210 MB; 10000 take about 25 ms). Default: 10000. `0` turns it
+    /// off and leaves the columns out.
+    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = super::values::samples_or_none)]
     pub monte_carlo: Option<usize>,
     /// Seed of the Monte Carlo.
     #[arg(long, value_name = "S", default_value_t = 1, allow_negative_numbers = true, value_parser = super::values::seed)]
@@ -61,10 +61,10 @@ pub fn run(args: &ReportArgs) -> Result<ExitCode, CliError> {
             .map_err(|e| CliError::Usage(e.to_string()))?;
     }
     if let Some(n) = args.monte_carlo
-        && !(1..=montecarlo::MAX_SAMPLES).contains(&n)
+        && n > montecarlo::MAX_SAMPLES
     {
         return Err(CliError::Usage(format!(
-            "--monte-carlo = {n}: must be a whole number of samples from 1 to {}",
+            "--monte-carlo = {n}: must be a whole number of samples from 0 (off) to {}",
             montecarlo::MAX_SAMPLES
         )));
     }
@@ -73,15 +73,13 @@ pub fn run(args: &ReportArgs) -> Result<ExitCode, CliError> {
         super::output::check_out("--out", path, args.force)?;
     }
     let r = args.design.resolve()?;
-    let samples = args
-        .monte_carlo
-        .or_else(|| (!r.mission.uncertainty.is_zero()).then_some(DEFAULT_SAMPLES));
-    let options = samples.map(|samples| montecarlo::Options {
+    let samples = args.monte_carlo.unwrap_or(DEFAULT_SAMPLES);
+    let options = (samples > 0).then_some(montecarlo::Options {
         samples,
         seed: args.seed,
         threads: 0,
     });
-    let mut sheet = report::prepare(
+    let sheet = report::prepare(
         &crate::physics::Model::new(&r.mission),
         &r.source.display_name(),
         &r.design,
@@ -91,9 +89,9 @@ pub fn run(args: &ReportArgs) -> Result<ExitCode, CliError> {
     )
     .map_err(|e| CliError::Usage(format!("--monte-carlo: {e}")))?;
     sheet.assessment.sane().map_err(CliError::Usage)?;
-    if let Some(miss) = super::calibrate::log_miss(&r) {
-        sheet.notes.push(miss.line());
-    }
+    let logs = super::calibrate::mission_logs(&r);
+    let miss = crate::calibrate::miss::check(&r.mission, &logs);
+    let sheet = sheet.with_logs(&r.mission, &logs, miss.as_ref());
     let format = match args.format {
         PageFormat::Html => SheetFormat::Html,
         PageFormat::Md => SheetFormat::Markdown,

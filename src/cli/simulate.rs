@@ -130,13 +130,24 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode, CliError> {
             crate::physics::descent::MAX_SAMPLES
         )));
     }
-    super::calibrate::warn_log_miss(&resolved);
+    let miss = super::calibrate::log_miss(&resolved);
+    if let Some(m) = &miss {
+        super::calibrate::warn_miss(m);
+    }
     let (mut report, descent) = output::build_with(
         &resolved,
         args.reference,
         args.trace_interval,
         args.release_after,
     )?;
+    if let Some(m) = &miss {
+        let a = crate::physics::assess(
+            &crate::physics::Model::new(&resolved.mission),
+            &resolved.design,
+            resolved.depth_m,
+        );
+        report.calibrated = output::calibrated_column(&resolved, m, &a);
+    }
     if let Some(samples) = args.monte_carlo {
         let options = montecarlo::Options {
             samples,
@@ -171,6 +182,8 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode, CliError> {
     let text = match args.format {
         Format::Text => output::text(&report),
         Format::Json => {
+            // The log-miss warning is on standard error; JSON readers get it here too.
+            report.warnings.splice(0..0, miss.iter().map(|m| m.line()));
             serde_json::to_string_pretty(&report).map_err(|e| CliError::Output(e.to_string()))?
                 + "\n"
         }

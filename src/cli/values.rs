@@ -30,6 +30,11 @@ pub fn samples(text: &str) -> Result<usize, String> {
     whole_in(text, 1, crate::montecarlo::MAX_SAMPLES as u64, "samples").map(|n| n as usize)
 }
 
+/// `--monte-carlo` where `0` turns it off: 0 to [`crate::montecarlo::MAX_SAMPLES`].
+pub fn samples_or_none(text: &str) -> Result<usize, String> {
+    whole_in(text, 0, crate::montecarlo::MAX_SAMPLES as u64, "samples").map(|n| n as usize)
+}
+
 /// `--population`: [`validate::POPULATION`].
 pub fn population(text: &str) -> Result<usize, String> {
     let (lo, hi) = validate::POPULATION;

@@ -22,76 +22,165 @@ fn band(p: Option<Percentiles>, decimals: usize) -> [String; 3] {
     }
 }
 
-/// One prediction row: label, nominal, p5, p50, p95.
-pub(super) type Row = (String, String, [String; 3]);
+/// One prediction row.
+pub(super) struct Row {
+    /// What the figure is.
+    pub label: String,
+    /// The mission's model's value.
+    pub nominal: String,
+    /// The calibrated model's value (empty without a calibrated column).
+    pub calibrated: String,
+    /// The Monte Carlo's p5, p50, p95 (empty where the figure has none).
+    pub band: [String; 3],
+}
+
+fn row(label: &str, nominal: String, calibrated: String, band: [String; 3]) -> Row {
+    Row {
+        label: label.to_string(),
+        nominal,
+        calibrated,
+        band,
+    }
+}
+
+/// The heading of the calibrated column, when there is one.
+pub(super) fn calibrated_heading(s: &Sheet) -> Option<String> {
+    s.calibrated.as_ref().map(|c| c.label.clone())
+}
+
+/// The heading of the Monte Carlo columns, when it ran.
+pub(super) fn monte_carlo_heading(s: &Sheet) -> Option<String> {
+    s.monte_carlo.as_ref().map(|m| {
+        format!(
+            "Monte Carlo p5 / p50 / p95 ({} samples, seed {})",
+            m.samples, m.seed
+        )
+    })
+}
+
+/// What the Monte Carlo's columns mean when the mission declares no uncertainty, and how to
+/// turn it off.
+pub(super) fn monte_carlo_note(s: &Sheet) -> Option<String> {
+    (s.monte_carlo.is_some() && s.no_uncertainty).then(|| {
+        "The mission declares no [uncertainty]: every Monte Carlo sample is the nominal design \
+         (`--monte-carlo 0` leaves the columns out)."
+            .to_string()
+    })
+}
 
 pub(super) fn predictions(s: &Sheet) -> Vec<Row> {
     let st = &s.assessment.steady;
     let mc = s.monte_carlo.as_ref();
+    let cal = s.calibrated.as_ref();
+    let cal_or =
+        |f: &dyn Fn(&crate::calibrate::miss::Beside) -> String| cal.map_or_else(String::new, f);
     let landed = s.descent.outcome.landing_time_s().map(|t| t / 3600.0);
     let empty = || ["".to_string(), "".to_string(), "".to_string()];
+    let from_rest = |d: &crate::physics::Descent| match d.outcome.landing_time_s() {
+        Some(t) => format!("{:.2} h", t / 3600.0),
+        None => d.outcome.describe(),
+    };
     vec![
-        (
-            "Least net weight in water".into(),
+        row(
+            "Least net weight in water",
             format!(
                 "{:.2} kg at {:.0} m",
                 st.net_weight_kg, s.plan.steady.min_net_weight_depth_m
             ),
+            cal_or(&|c| format!("{:.2} kg", c.assessment.steady.net_weight_kg)),
             empty(),
         ),
-        (
-            "Descent time, steady (Eq. 11)".into(),
+        row(
+            "Descent time, steady (Eq. 11)",
             num(st.descent_time_h, 2, "h"),
+            cal_or(&|c| num(c.assessment.steady.descent_time_h, 2, "h")),
             empty(),
         ),
-        (
-            "Descent time from rest".into(),
-            match landed {
-                Some(t) => format!("{t:.2} h"),
-                None => s.descent.outcome.describe(),
-            },
+        row(
+            "Descent time from rest",
+            from_rest(&s.descent),
+            cal_or(&|c| from_rest(&c.descent)),
             band(mc.and_then(|m| m.descent_time_h), 2),
         ),
-        (
-            "Landing velocity".into(),
+        row(
+            "Landing velocity",
             num(s.descent.outcome.landing_velocity_m_s(), 3, "m/s"),
+            cal_or(&|c| num(c.descent.outcome.landing_velocity_m_s(), 3, "m/s")),
             band(mc.and_then(|m| m.landing_velocity_m_s), 3),
         ),
-        (
-            "Subsidence (Eq. 12)".into(),
+        row(
+            "Subsidence (Eq. 12)",
             num(st.subsidence_mm, 1, "mm"),
+            cal_or(&|c| num(c.assessment.steady.subsidence_mm, 1, "mm")),
             band(mc.and_then(|m| m.subsidence_mm), 1),
         ),
-        (
-            "Ascent velocity".into(),
+        row(
+            "Ascent velocity",
             num(s.plan.ascent.velocity_m_s, 3, "m/s"),
+            cal_or(&|_| "—".to_string()),
             empty(),
         ),
-        (
-            "Ascent time".into(),
+        row(
+            "Ascent time",
             num(s.plan.ascent.time_h, 2, "h"),
+            cal_or(&|_| "—".to_string()),
             band(mc.and_then(|m| m.ascent_time_h), 2),
         ),
-        (
-            "Surfacing after the drop".into(),
+        row(
+            "Surfacing after the drop",
             match (s.plan.release_after_h, s.plan.surfacing_time_h(landed)) {
                 (Some(r), Some(t)) => format!("{t:.2} h (released {r:.2} h after landing)"),
                 (None, _) => "no release time planned".into(),
                 _ => "—".into(),
             },
+            cal_or(&|_| "—".to_string()),
             empty(),
         ),
     ]
 }
 
-/// One check row: mark, name, value, limit, margin, P(fail).
-pub(super) fn checks(s: &Sheet) -> Vec<[String; 6]> {
+/// One check row of the sheet.
+pub(super) struct CheckRow {
+    /// `✓ PASS`, `✗ FAIL` or `? PLACEHOLDER`.
+    pub mark: String,
+    /// The check.
+    pub name: String,
+    /// The design's value.
+    pub value: String,
+    /// The limit with its relation.
+    pub limit: String,
+    /// The signed margin.
+    pub margin: String,
+    /// The calibrated model's verdict and value (empty without a calibrated column; `—` for
+    /// checks the calibration does not change).
+    pub calibrated: String,
+    /// The Monte Carlo's probability that it fails (`—` without one).
+    pub p_fail: String,
+}
+
+impl CheckRow {
+    /// Whether the row is a failure.
+    pub fn fails(&self) -> bool {
+        self.mark.contains("FAIL")
+    }
+}
+
+pub(super) fn checks(s: &Sheet) -> Vec<CheckRow> {
     let f = s.monte_carlo.as_ref().map(|m| m.failure_probability);
-    let mut rows: Vec<[String; 6]> = s
+    let cal = s.calibrated.as_ref();
+    let dash = || {
+        if cal.is_some() {
+            "—".to_string()
+        } else {
+            String::new()
+        }
+    };
+    let mut rows: Vec<CheckRow> = s
         .assessment
         .checks
         .iter()
-        .map(|c| {
+        .enumerate()
+        .map(|(k, c)| {
             let (decimals, name, rel) = match c.kind {
                 CheckKind::Sinks => (1, "sinks (net weight in water)", ">"),
                 CheckKind::DescentTime => (2, "descent time", "≤"),
@@ -102,29 +191,88 @@ pub(super) fn checks(s: &Sheet) -> Vec<[String; 6]> {
                 CheckKind::DescentTime => f.descent_time,
                 CheckKind::Subsidence => f.subsidence,
             });
-            [
-                if c.pass { "✓ PASS" } else { "✗ FAIL" }.to_string(),
-                name.to_string(),
-                num(c.value, decimals, c.kind.unit()),
-                format!("{rel} {:.decimals$} {}", c.limit, c.kind.unit()),
-                c.margin.map_or("—".into(), |m| {
+            let calibrated = cal.map_or_else(String::new, |b| {
+                let cc = &b.assessment.checks[k];
+                format!(
+                    "{} {} ({})",
+                    if cc.pass { "✓" } else { "✗" },
+                    num(cc.value, decimals, c.kind.unit()),
+                    cc.margin.map_or("—".into(), |m| format!("{m:+.decimals$}"))
+                )
+            });
+            let value = num(c.value, decimals, c.kind.unit());
+            CheckRow {
+                mark: if c.pass { "✓ PASS" } else { "✗ FAIL" }.to_string(),
+                name: if c.kind == CheckKind::Sinks && !c.pass {
+                    "sinks (net weight in water): it floats, it will not sink".to_string()
+                } else {
+                    name.to_string()
+                },
+                value,
+                limit: format!("{rel} {:.decimals$} {}", c.limit, c.kind.unit()),
+                margin: c.margin.map_or("—".into(), |m| {
                     format!("{m:+.decimals$} {}", c.kind.unit())
                 }),
-                p.map_or("—".into(), |p| format!("{p:.3}")),
-            ]
+                calibrated,
+                p_fail: p.map_or("—".into(), |p| format!("{p:.3}")),
+            }
         })
         .collect();
     let a = &s.plan.ascent;
-    rows.push([
-        if a.rises() { "✓ PASS" } else { "✗ FAIL" }.to_string(),
-        "rises after release (least lift)".to_string(),
-        format!("{:.1} kg", a.min_lift_kg),
-        "> 0.0 kg".to_string(),
-        format!("{:+.1} kg", a.min_lift_kg),
-        f.map_or("—".into(), |f| format!("{:.3}", f.rises)),
-    ]);
-    rows.extend(s.deck.iter().flat_map(crate::deck::sheet_check_rows));
+    rows.push(CheckRow {
+        mark: if a.rises() { "✓ PASS" } else { "✗ FAIL" }.to_string(),
+        name: "rises after release (least lift)".to_string(),
+        value: format!("{:.1} kg", a.min_lift_kg),
+        limit: "> 0.0 kg".to_string(),
+        margin: format!("{:+.1} kg", a.min_lift_kg),
+        calibrated: dash(),
+        p_fail: f.map_or("—".into(), |f| format!("{:.3}", f.rises)),
+    });
+    rows.extend(s.deck.iter().flat_map(crate::deck::sheet_check_rows).map(
+        |[mark, name, value, limit, margin, p_fail]| CheckRow {
+            mark,
+            name,
+            value,
+            limit,
+            margin,
+            calibrated: dash(),
+            p_fail,
+        },
+    ));
     rows
+}
+
+/// The verdict line: the mission's model's, with the calibrated model's beside it.
+pub(super) fn verdict(s: &Sheet) -> String {
+    let mut v = if s.ready() {
+        "READY: every check passes".to_string()
+    } else {
+        "NOT READY: a check fails".to_string()
+    };
+    if let Some(c) = &s.calibrated {
+        let cal = if c.assessment.feasible() {
+            "READY"
+        } else {
+            "NOT READY"
+        };
+        v.push_str(&format!(
+            " (verdict from the mission's model; {}: {cal}, {})",
+            c.label,
+            if c.verdict_differs(&s.assessment) {
+                "the verdict would differ"
+            } else {
+                "the same verdict"
+            }
+        ));
+    }
+    v
+}
+
+/// The line that points to the shipped calibrated mission, when there is one.
+pub(super) fn shipped_line(s: &Sheet) -> Option<String> {
+    s.calibrated.as_ref()?;
+    s.shipped_calibrated
+        .map(|p| format!("The calibrated mission is shipped with lander: {p}."))
 }
 
 /// The ascent sentence shared by both page formats.

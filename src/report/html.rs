@@ -3,7 +3,10 @@
 use std::fmt::Write as _;
 
 use super::Sheet;
-use super::figures::{ascent_line, checklist, checks, drift_lines, predictions};
+use super::figures::{
+    ascent_line, calibrated_heading, checklist, checks, drift_lines, monte_carlo_heading,
+    monte_carlo_note, predictions, shipped_line, verdict,
+};
 use super::svg::descent_svg;
 
 /// Escapes text for HTML element content and attribute values.
@@ -30,13 +33,15 @@ pub(super) fn html(s: &Sheet) -> String {
     let _ = write!(
         h,
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>{}</title>\n<style>\n\
-         body {{ font-family: sans-serif; font-size: 11pt; margin: 1.5em; color: #111; }}\n\
-         h1 {{ font-size: 16pt; margin-bottom: 0.2em; }} h2 {{ font-size: 12.5pt; border-bottom: 1px solid #999; margin-top: 1.2em; }}\n\
-         table {{ border-collapse: collapse; margin: 0.4em 0; }} td, th {{ border: 1px solid #bbb; padding: 0.2em 0.5em; text-align: left; }}\n\
-         td.num {{ text-align: right; font-variant-numeric: tabular-nums; }} .fail {{ font-weight: bold; }}\n\
-         .checklist td {{ height: 2em; }} .box {{ font-size: 14pt; }} .small {{ color: #555; font-size: 9pt; }}\n\
-         @media print {{ body {{ margin: 0; }} h2 {{ break-after: avoid; }} table, svg {{ break-inside: avoid; }} }}\n\
-         @page {{ size: A4; margin: 15mm; }}\n\
+         body {{ font-family: sans-serif; font-size: 10pt; margin: 1.5em; color: #111; }}\n\
+         h1 {{ font-size: 15pt; margin: 0 0 0.1em 0; }} h2 {{ font-size: 11pt; border-bottom: 1px solid #999; margin: 0.8em 0 0.25em 0; }}\n\
+         p, ul {{ margin: 0.25em 0; }} ul {{ padding-left: 1.4em; }}\n\
+         table {{ border-collapse: collapse; margin: 0.2em 0; width: 100%; }} td, th {{ border: 1px solid #bbb; padding: 0.1em 0.4em; text-align: left; }}\n\
+         td.num {{ text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }} .fail {{ font-weight: bold; }}\n\
+         .checklist td {{ height: 1.2em; }} td:first-child {{ white-space: nowrap; }} .box {{ font-size: 10pt; width: 1.2em; }} .small {{ color: #555; font-size: 8.5pt; }}\n\
+         svg {{ width: 100%; height: auto; display: block; }}\n\
+         @media print {{ body {{ margin: 0; font-size: 8.5pt; }} h2 {{ break-after: avoid; }} table, svg {{ break-inside: avoid; }} }}\n\
+         @page {{ size: A4; margin: 12mm; }}\n\
          </style>\n</head>\n<body>\n",
         e(&title)
     );
@@ -50,67 +55,86 @@ pub(super) fn html(s: &Sheet) -> String {
     );
     h.push_str("<h2>Site and design</h2>\n<table>\n");
     let d = &s.design;
-    for (k, v) in [
+    let pairs = [
         ("Site", s.site.clone()),
-        ("Water depth", format!("{:.0} m", s.depth_m)),
-        ("Water", s.water.clone()),
         ("Flotation spheres", format!("{}", d.spheres)),
+        ("Water depth", format!("{:.0} m", s.depth_m)),
         ("Ballast (weight stack)", format!("{:.1} kg", d.ballast_kg)),
+        ("Water", s.water.clone()),
         ("Plate area", format!("{:.2} m²", d.plate_area_m2)),
-    ] {
-        let _ = writeln!(h, "<tr><th>{}</th><td>{}</td></tr>", e(k), e(&v));
+    ];
+    for pair in pairs.chunks(2) {
+        h.push_str("<tr>");
+        for (k, v) in pair {
+            let _ = write!(h, "<th>{}</th><td>{}</td>", e(k), e(v));
+        }
+        h.push_str("</tr>\n");
     }
     h.push_str("</table>\n<h2>Predictions</h2>\n<table>\n");
-    let mc_head = match &s.monte_carlo {
-        Some(m) => format!(
-            "Monte Carlo, {} samples, seed {}: p5 / p50 / p95",
-            m.samples, m.seed
-        ),
-        None => "no Monte Carlo".to_string(),
-    };
-    let _ = writeln!(
-        h,
-        "<tr><th>Figure</th><th>Nominal</th><th colspan=\"3\">{}</th></tr>",
-        e(&mc_head)
-    );
-    for (label, nominal, [a, b, c]) in predictions(s) {
-        let _ = writeln!(
-            h,
-            "<tr><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td></tr>",
-            e(&label),
-            e(&nominal),
-            e(&a),
-            e(&b),
-            e(&c)
-        );
+    let cal_head = calibrated_heading(s);
+    let mc_head = monte_carlo_heading(s);
+    h.push_str("<tr><th>Figure</th><th>Mission's model</th>");
+    if let Some(c) = &cal_head {
+        let _ = write!(h, "<th>{}</th>", e(c));
     }
-    h.push_str("</table>\n<h2>Checks</h2>\n<table>\n<tr><th></th><th>Check</th><th>Value</th><th>Limit</th><th>Margin</th><th>P(fail)</th></tr>\n");
+    if let Some(m) = &mc_head {
+        let _ = write!(h, "<th colspan=\"3\">{}</th>", e(m));
+    }
+    h.push_str("</tr>\n");
+    for r in predictions(s) {
+        let _ = write!(
+            h,
+            "<tr><td>{}</td><td class=\"num\">{}</td>",
+            e(&r.label),
+            e(&r.nominal)
+        );
+        if cal_head.is_some() {
+            let _ = write!(h, "<td class=\"num cal\">{}</td>", e(&r.calibrated));
+        }
+        if mc_head.is_some() {
+            for c in &r.band {
+                let _ = write!(h, "<td class=\"num\">{}</td>", e(c));
+            }
+        }
+        h.push_str("</tr>\n");
+    }
+    h.push_str("</table>\n<h2>Checks</h2>\n<table>\n<tr><th></th><th>Check</th><th>Value</th><th>Limit</th><th>Margin</th>");
+    if cal_head.is_some() {
+        h.push_str("<th>Calibrated</th>");
+    }
+    if mc_head.is_some() {
+        h.push_str("<th>P(fail)</th>");
+    }
+    h.push_str("</tr>\n");
     for row in checks(s) {
-        let class = if row[0].contains("FAIL") {
-            " class=\"fail\""
-        } else {
-            ""
-        };
-        let _ = write!(h, "<tr{class}>");
-        for (i, cell) in row.iter().enumerate() {
-            let num_class = if i >= 2 { " class=\"num\"" } else { "" };
-            let _ = write!(h, "<td{num_class}>{}</td>", e(cell));
+        let class = if row.fails() { " class=\"fail\"" } else { "" };
+        let _ = write!(
+            h,
+            "<tr{class}><td>{}</td><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td>",
+            e(&row.mark),
+            e(&row.name),
+            e(&row.value),
+            e(&row.limit),
+            e(&row.margin)
+        );
+        if cal_head.is_some() {
+            let _ = write!(h, "<td class=\"num cal\">{}</td>", e(&row.calibrated));
+        }
+        if mc_head.is_some() {
+            let _ = write!(h, "<td class=\"num\">{}</td>", e(&row.p_fail));
         }
         h.push_str("</tr>\n");
     }
     h.push_str("</table>\n");
-    let ready = s.assessment.feasible() && s.plan.ascent.rises();
-    let _ = writeln!(
-        h,
-        "<p><strong>{}</strong></p>",
-        if ready {
-            "READY: every check passes"
-        } else {
-            "NOT READY: a check fails"
-        }
-    );
+    let _ = writeln!(h, "<p><strong>{}</strong></p>", e(&verdict(s)));
+    if let Some(l) = shipped_line(s) {
+        let _ = writeln!(h, "<p class=\"small\">{}</p>", e(&l));
+    }
+    if let Some(n) = monte_carlo_note(s) {
+        let _ = writeln!(h, "<p class=\"small\">{}</p>", e(&n));
+    }
     if !s.assessment.warnings.is_empty() || !s.notes.is_empty() {
-        h.push_str("<ul>\n");
+        h.push_str("<ul class=\"small\">\n");
         for w in &s.assessment.warnings {
             let _ = writeln!(h, "<li>warning: {}</li>", e(&w.to_string()));
         }
@@ -126,11 +150,7 @@ pub(super) fn html(s: &Sheet) -> String {
     }
     h.push_str("</ul>\n<h2>Descent</h2>\n");
     h.push_str(&descent_svg(s));
-    h.push_str("\n<p class=\"small\">Simulated descent from rest (line)");
-    if s.monte_carlo.is_some() {
-        h.push_str(", Monte Carlo 5–95 % band (shaded)");
-    }
-    h.push_str(", seabed (brown).</p>\n<h2>Deck checklist</h2>\n<table class=\"checklist\">\n");
+    h.push_str("\n<h2>Deck checklist</h2>\n<table class=\"checklist\">\n");
     for (item, blank) in checklist(s) {
         let _ = writeln!(
             h,

@@ -3,7 +3,10 @@
 use std::fmt::Write as _;
 
 use super::Sheet;
-use super::figures::{ascent_line, checklist, checks, drift_lines, predictions};
+use super::figures::{
+    ascent_line, calibrated_heading, checklist, checks, drift_lines, monte_carlo_heading,
+    monte_carlo_note, predictions, shipped_line, verdict,
+};
 use super::svg::descent_svg;
 
 /// Escapes text for Markdown (table cells included): punctuation Markdown acts on is
@@ -50,41 +53,70 @@ pub(super) fn markdown(s: &Sheet) -> String {
     ] {
         let _ = writeln!(m, "| {} | {} |", e(k), e(&v));
     }
-    let mc_head = match &s.monte_carlo {
-        Some(x) => format!("Monte Carlo ({} samples, seed {})", x.samples, x.seed),
-        None => "no Monte Carlo".to_string(),
-    };
+    let cal_head = calibrated_heading(s);
+    let mc_head = monte_carlo_heading(s);
+    let mut head = vec!["Figure".to_string(), "Mission's model".to_string()];
+    head.extend(cal_head.iter().map(|c| e(c)));
+    if mc_head.is_some() {
+        head.extend(["p5", "p50", "p95"].map(String::from));
+    }
     let _ = writeln!(
         m,
-        "\n## Predictions\n\n| Figure | Nominal | p5 | p50 | p95 |\n|---|---|---|---|---|"
+        "\n## Predictions\n\n| {} |\n|{}",
+        head.join(" | "),
+        "---|".repeat(head.len())
     );
-    for (label, nominal, [a, b, c]) in predictions(s) {
-        let _ = writeln!(
-            m,
-            "| {} | {} | {} | {} | {} |",
-            e(&label),
-            e(&nominal),
-            e(&a),
-            e(&b),
-            e(&c)
-        );
-    }
-    let _ = writeln!(m, "\nPercentiles: {}.", e(&mc_head));
-    m.push_str("\n## Checks\n\n| | Check | Value | Limit | Margin | P(fail) |\n|---|---|---|---|---|---|\n");
-    for row in checks(s) {
-        let cells: Vec<String> = row.iter().map(|c| e(c)).collect();
+    for r in predictions(s) {
+        let mut cells = vec![e(&r.label), e(&r.nominal)];
+        if cal_head.is_some() {
+            cells.push(e(&r.calibrated));
+        }
+        if mc_head.is_some() {
+            cells.extend(r.band.iter().map(|c| e(c)));
+        }
         let _ = writeln!(m, "| {} |", cells.join(" | "));
     }
-    let ready = s.assessment.feasible() && s.plan.ascent.rises();
+    if let Some(h) = &mc_head {
+        let _ = writeln!(m, "\nPercentiles: {}.", e(h));
+    }
+    if let Some(n) = monte_carlo_note(s) {
+        let _ = writeln!(m, "\n{}", e(&n));
+    }
+    let mut head: Vec<String> = ["", "Check", "Value", "Limit", "Margin"]
+        .map(String::from)
+        .to_vec();
+    if cal_head.is_some() {
+        head.push("Calibrated".into());
+    }
+    if mc_head.is_some() {
+        head.push("P(fail)".into());
+    }
     let _ = writeln!(
         m,
-        "\n**{}**\n",
-        if ready {
-            "READY: every check passes"
-        } else {
-            "NOT READY: a check fails"
-        }
+        "\n## Checks\n\n| {} |\n|{}",
+        head.join(" | "),
+        "---|".repeat(head.len())
     );
+    for row in checks(s) {
+        let mut cells = vec![
+            e(&row.mark),
+            e(&row.name),
+            e(&row.value),
+            e(&row.limit),
+            e(&row.margin),
+        ];
+        if cal_head.is_some() {
+            cells.push(e(&row.calibrated));
+        }
+        if mc_head.is_some() {
+            cells.push(e(&row.p_fail));
+        }
+        let _ = writeln!(m, "| {} |", cells.join(" | "));
+    }
+    let _ = writeln!(m, "\n**{}**\n", e(&verdict(s)));
+    if let Some(l) = shipped_line(s) {
+        let _ = writeln!(m, "{}\n", e(&l));
+    }
     for w in &s.assessment.warnings {
         let _ = writeln!(m, "- warning: {}", e(&w.to_string()));
     }

@@ -15,6 +15,8 @@ pub use html::escape_html;
 pub use markdown::escape_markdown;
 pub use svg::descent_svg;
 
+use crate::calibrate::miss::{self, Beside, LogMiss};
+use crate::divelog::DiveLog;
 use crate::mission::Design;
 use crate::montecarlo::{self, McError, MonteCarlo};
 use crate::physics::{self, Assessment, Descent, Model};
@@ -64,6 +66,56 @@ pub struct Sheet {
     pub notes: Vec<String>,
     /// The deck's checks and loading list (schema-2 missions with a buoyancy budget).
     pub deck: Option<crate::deck::DesignDeck>,
+    /// The mission's dive logs, for the plot: name and fixes (t s, depth m).
+    pub logs: Vec<(String, Vec<(f64, f64)>)>,
+    /// Where the mission's model misses one of its logs by more than 10 %: the miss.
+    pub log_miss: Option<LogMiss>,
+    /// The calibrated model's prediction for the design, shown beside the mission's.
+    pub calibrated: Option<Beside>,
+    /// The calibrated mission shipped with lander for this model, if any.
+    pub shipped_calibrated: Option<&'static str>,
+    /// Whether the mission declares no `[uncertainty]` (a Monte Carlo then repeats the nominal).
+    pub no_uncertainty: bool,
+}
+
+impl Sheet {
+    /// Adds the mission's dive `logs` (drawn on the descent plot) and, where the mission's
+    /// model misses one (`miss`, from [`miss::check`], computed once per mission), the
+    /// calibrated model's prediction for the sheet's design beside the mission's own.
+    pub fn with_logs(
+        mut self,
+        mission: &crate::mission::Mission,
+        logs: &[DiveLog],
+        log_miss: Option<&LogMiss>,
+    ) -> Self {
+        self.logs = logs
+            .iter()
+            .map(|l| {
+                (
+                    l.name.clone(),
+                    l.points.iter().map(|p| (p.t_s, p.depth_m)).collect(),
+                )
+            })
+            .collect();
+        if let Some(m) = log_miss {
+            self.notes.insert(0, m.line());
+            self.calibrated = miss::beside(m, &self.design, self.depth_m, 10.0);
+            self.shipped_calibrated = miss::shipped_calibrated(mission);
+        }
+        self.log_miss = log_miss.cloned();
+        self
+    }
+
+    /// Whether the design is ready by the mission's model: every check passes, it rises
+    /// after release, and the deck (if the mission has a budget) is ready.
+    pub fn ready(&self) -> bool {
+        self.assessment.feasible()
+            && self.plan.ascent.rises()
+            && self
+                .deck
+                .as_ref()
+                .is_none_or(crate::deck::DesignDeck::feasible)
+    }
 }
 
 /// Computes the sheet's figures for `design` at `depth_m`: the assessment, the dive plan with
@@ -98,6 +150,11 @@ pub fn prepare(
         monte_carlo: mc,
         notes: Vec::new(),
         deck: crate::deck::design_deck(mission, design, depth_m),
+        logs: Vec::new(),
+        log_miss: None,
+        calibrated: None,
+        shipped_calibrated: None,
+        no_uncertainty: mission.uncertainty.is_zero(),
     })
 }
 

@@ -24,14 +24,26 @@ fn tick_step(span: f64, ticks: f64) -> f64 {
     k * mag
 }
 
+/// Colour of the mission's model's descent.
+const MODEL_COLOUR: &str = "#08519c";
+/// Colour of the calibrated model's descent (dashed).
+const CALIBRATED_COLOUR: &str = "#d95f02";
+/// Colour of the dive logs' fixes (open circles).
+const LOG_COLOUR: &str = "#222222";
+/// Width of the legend box, px.
+const LEGEND_WIDTH: f64 = 290.0;
+/// Most fixes drawn per log (a log is bounded by its reader; this keeps the page small).
+const MAX_LOG_FIXES: usize = 2000;
+
 /// Most ticks along an axis of the plot.
 const MAX_TICKS: usize = 12;
 
 /// The descent plot: depth (down) against time in minutes, the simulated descent, the Monte
-/// Carlo's 5–95 % band if there is one, and the seabed. Self-contained SVG.
+/// Carlo's 5–95 % band if there is one, the calibrated model's descent and the dive logs' fixes
+/// when the sheet has them, the seabed, and a legend. Self-contained SVG.
 pub fn descent_svg(s: &Sheet) -> String {
     const W: f64 = 640.0;
-    const H: f64 = 300.0;
+    const H: f64 = 190.0;
     const LEFT: f64 = 60.0;
     const RIGHT: f64 = 20.0;
     const TOP: f64 = 20.0;
@@ -42,6 +54,16 @@ pub fn descent_svg(s: &Sheet) -> String {
         && let Some(last) = mc.band.last()
     {
         t_max_min = t_max_min.max(last.time_s.p95 / 60.0);
+    }
+    if let Some(c) = &s.calibrated
+        && let Some(last) = c.descent.samples.last()
+    {
+        t_max_min = t_max_min.max(last.t_s / 60.0);
+    }
+    for (_, fixes) in &s.logs {
+        if let Some(&(t_s, _)) = fixes.last() {
+            t_max_min = t_max_min.max(t_s / 60.0);
+        }
     }
     if !(t_max_min.is_finite() && t_max_min > 0.0) {
         t_max_min = 1.0;
@@ -129,23 +151,103 @@ pub fn descent_svg(s: &Sheet) -> String {
         y(depth),
         W - RIGHT
     );
-    // Nominal descent, at most ~400 points.
-    let stride = (samples.len() / 400).max(1);
-    let mut pts: Vec<String> = samples
-        .iter()
-        .step_by(stride)
-        .map(|p| format!("{:.1},{:.1}", x(p.t_s / 60.0), y(p.depth_m)))
-        .collect();
-    if let Some(last) = samples.last()
-        && !(samples.len() - 1).is_multiple_of(stride)
-    {
-        pts.push(format!("{:.1},{:.1}", x(last.t_s / 60.0), y(last.depth_m)));
+    let polyline = |samples: &[crate::physics::Sample]| {
+        // At most ~400 points.
+        let stride = (samples.len() / 400).max(1);
+        let mut pts: Vec<String> = samples
+            .iter()
+            .step_by(stride)
+            .map(|p| format!("{:.1},{:.1}", x(p.t_s / 60.0), y(p.depth_m)))
+            .collect();
+        if let Some(last) = samples.last()
+            && !(samples.len() - 1).is_multiple_of(stride)
+        {
+            pts.push(format!("{:.1},{:.1}", x(last.t_s / 60.0), y(last.depth_m)));
+        }
+        pts.join(" ")
+    };
+    let mut legend: Vec<(String, String)> = Vec::new();
+    if let Some(c) = &s.calibrated {
+        let _ = write!(
+            svg,
+            "<polyline class=\"calibrated\" points=\"{}\" fill=\"none\" stroke=\"{CALIBRATED_COLOUR}\" stroke-width=\"2\" stroke-dasharray=\"6 4\"><title>{}</title></polyline>",
+            polyline(&c.descent.samples),
+            super::escape_html(&c.label)
+        );
     }
     let _ = write!(
         svg,
-        "<polyline class=\"descent\" points=\"{}\" fill=\"none\" stroke=\"#08519c\" stroke-width=\"2\"><title>simulated descent</title></polyline>",
-        pts.join(" ")
+        "<polyline class=\"descent\" points=\"{}\" fill=\"none\" stroke=\"{MODEL_COLOUR}\" stroke-width=\"2\"><title>simulated descent</title></polyline>",
+        polyline(samples)
     );
+    legend.push((
+        format!("<line x1=\"0\" y1=\"0\" x2=\"18\" y2=\"0\" stroke=\"{MODEL_COLOUR}\" stroke-width=\"2\"/>"),
+        "mission's model".to_string(),
+    ));
+    if let Some(c) = &s.calibrated {
+        legend.push((
+            format!("<line x1=\"0\" y1=\"0\" x2=\"18\" y2=\"0\" stroke=\"{CALIBRATED_COLOUR}\" stroke-width=\"2\" stroke-dasharray=\"6 4\"/>"),
+            c.label.clone(),
+        ));
+    }
+    for (name, fixes) in &s.logs {
+        let _ = write!(
+            svg,
+            "<g class=\"log\" fill=\"none\" stroke=\"{LOG_COLOUR}\" stroke-width=\"1.5\"><title>dive log {}</title>",
+            super::escape_html(name)
+        );
+        for &(t_s, z) in fixes.iter().take(MAX_LOG_FIXES) {
+            let _ = write!(
+                svg,
+                "<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"3\"/>",
+                x(t_s / 60.0),
+                y(z)
+            );
+        }
+        svg.push_str("</g>");
+        let whose = match &s.log_miss {
+            Some(m) if m.log == *name => format!(
+                " ({} spheres, {:.1} kg dive)",
+                m.log_design.spheres, m.log_design.ballast_kg
+            ),
+            _ => String::new(),
+        };
+        legend.push((
+            format!("<circle cx=\"9\" cy=\"0\" r=\"3\" fill=\"none\" stroke=\"{LOG_COLOUR}\" stroke-width=\"1.5\"/>"),
+            format!("dive log {name}{whose}"),
+        ));
+    }
+    if s.monte_carlo.as_ref().is_some_and(|m| m.band.len() >= 2) {
+        legend.push((
+            "<rect x=\"0\" y=\"-5\" width=\"18\" height=\"10\" fill=\"#9ecae1\" fill-opacity=\"0.6\"/>".to_string(),
+            "Monte Carlo 5–95 %".to_string(),
+        ));
+    }
+    legend.push((
+        "<line x1=\"0\" y1=\"0\" x2=\"18\" y2=\"0\" stroke=\"#8c6d31\" stroke-width=\"2\"/>"
+            .to_string(),
+        "seabed".to_string(),
+    ));
+    // The legend in the top right corner, where a descent (deep late) never is.
+    let lx = W - RIGHT - LEGEND_WIDTH;
+    let _ = write!(
+        svg,
+        "<g class=\"legend\" font-family=\"sans-serif\" font-size=\"10\" fill=\"#222\"><rect x=\"{:.1}\" y=\"{:.1}\" width=\"{LEGEND_WIDTH}\" height=\"{:.1}\" fill=\"white\" fill-opacity=\"0.9\" stroke=\"#bbb\"/>",
+        lx - 4.0,
+        TOP + 4.0,
+        legend.len() as f64 * 14.0 + 6.0
+    );
+    for (k, (symbol, text)) in legend.iter().enumerate() {
+        let ly = TOP + 14.0 + k as f64 * 14.0;
+        let _ = write!(
+            svg,
+            "<g transform=\"translate({lx:.1} {ly:.1})\">{symbol}</g><text x=\"{:.1}\" y=\"{:.1}\">{}</text>",
+            lx + 24.0,
+            ly + 3.5,
+            super::escape_html(text)
+        );
+    }
+    svg.push_str("</g>");
     svg.push_str("</svg>");
     svg
 }
