@@ -1,6 +1,7 @@
 //! The pre-dive sheet is printed by the crew: print it in a real browser (headless Chromium) to
-//! PDF and check the pages are A4, at most two (one sheet, both sides), the descent plot is
-//! drawn and every figure of the page is in the print.
+//! PDF and check the pages are A4, one page for a mission without a deck budget and two for one
+//! with a budget and an inventory (the deck checks and the loading list), the descent plot is
+//! drawn with its legend and every figure of the page is in the print.
 //!
 //! Needs `chromium` and poppler's `pdfinfo`, `pdftotext` and `pdftoppm` (`.ci/run` installs
 //! them). Without them the test fails when `CI` is set and is skipped, saying why, otherwise.
@@ -217,8 +218,9 @@ fn blue_pixels(pdf: &str, page: usize, dir: &Path) -> usize {
         .count()
 }
 
-/// Writes the sheet of `mission` with `lander report`, prints it and checks the print.
-fn check_sheet(browser: &Path, mission: &str) {
+/// Writes the sheet of `mission` with `lander report`, prints it and checks the print: A4,
+/// `want_pages` pages.
+fn check_sheet(browser: &Path, mission: &str, want_pages: usize) {
     let dir = tempfile::tempdir().expect("temp dir");
     let html = dir.path().join("sheet.html");
     let pdf = dir.path().join("sheet.pdf");
@@ -235,11 +237,12 @@ fn check_sheet(browser: &Path, mission: &str) {
     print_to_pdf(browser, &html, &pdf);
     let pdf_text = pdf.to_str().expect("utf-8 temp path");
 
-    // A4 pages (595.28 × 841.89 pt; Chromium rounds to whole pixels), one sheet, both sides.
+    // A4 pages (595.28 × 841.89 pt; Chromium rounds to whole pixels), as many as promised.
     let sizes = page_sizes(pdf_text);
-    assert!(
-        (1..=2).contains(&sizes.len()),
-        "{mission}: {} pages, want 1 or 2",
+    assert_eq!(
+        sizes.len(),
+        want_pages,
+        "{mission}: {} pages, want {want_pages}",
         sizes.len()
     );
     for (n, (w, h)) in sizes.iter().enumerate() {
@@ -274,7 +277,7 @@ fn check_sheet(browser: &Path, mission: &str) {
         .iter()
         .position(|p| p.contains(&squash("time since drop (min)")))
         .expect("the plot's time axis is printed");
-    for label in ["depth (m)", "Simulated descent from rest"] {
+    for label in ["depth (m)", "mission's model", "seabed"] {
         assert!(
             pages[plot_page].contains(&squash(label)),
             "{mission}: `{label}` is not on the plot's page"
@@ -300,8 +303,37 @@ fn check_sheet(browser: &Path, mission: &str) {
 #[test]
 fn the_pre_dive_sheet_prints_on_a4_with_its_plot_and_every_figure() {
     let Some(browser) = tools() else { return };
-    check_sheet(&browser, "missions/western-pacific-2021.toml");
-    check_sheet(&browser, "missions/western-pacific-2021-seawater.toml");
+    check_sheet(&browser, "missions/western-pacific-2021.toml", 1);
+    check_sheet(&browser, "missions/western-pacific-2021-seawater.toml", 1);
+    check_sheet(&browser, "missions/western-pacific-2021-deck.toml", 2);
+}
+
+#[test]
+fn the_default_sheet_prints_the_log_and_the_calibrated_column_on_its_one_page() {
+    let Some(browser) = tools() else { return };
+    let dir = tempfile::tempdir().expect("temp dir");
+    let html = dir.path().join("sheet.html");
+    let pdf = dir.path().join("sheet.pdf");
+    let out = common::lander()
+        .args(["report", "--out"])
+        .arg(&html)
+        .output()
+        .expect("lander runs");
+    assert!(out.status.success());
+    print_to_pdf(&browser, &html, &pdf);
+    let pdf_text = pdf.to_str().expect("utf-8 temp path");
+    assert_eq!(page_sizes(pdf_text).len(), 1);
+    let page = page_text(pdf_text, 1);
+    for words in [
+        "calibrated to sea-trial-2021.csv, drag scale 0.4507",
+        "dive log sea-trial-2021.csv (5 spheres, 392.0 kg dive)",
+        "Monte Carlo p5 / p50 / p95",
+        "samples, seed 1)",
+        "Deck checklist",
+        "Sign-off",
+    ] {
+        assert!(page.contains(&squash(words)), "`{words}` is not printed");
+    }
 }
 
 #[test]
