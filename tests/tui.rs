@@ -547,15 +547,59 @@ fn hint_bar_and_log_overlay_are_shown() {
     let screen = text(&drive(&mut a, 80, 24, vec![]));
     let last = screen.lines().last().unwrap_or("");
     assert!(last.contains("? help") && last.contains("q quit"), "{last}");
-    // The paper's model misses its own log's landing by 54 %: the status line says so (issue
-    // 11 item 6), the chart title keeps the RMS.
+    // The paper's model misses its own log's landing by 54 %: the status line says so and
+    // names the logged dive, the chart title keeps the RMS (the design on screen is the log's).
     assert!(
-        screen
-            .contains(" ! model misses sea-trial-2021.csv: lands 148 vs 96 min; calibrated 99 (m)"),
+        screen.contains(
+            " ! 392 kg dive sea-trial-2021.csv: model 148, log 96 min; calibrated 99 (m)"
+        ),
         "{screen}"
     );
     assert!(screen.contains("RMS 826 m"), "{screen}");
-    assert!(screen.contains("• dive log"), "{screen}");
+    assert!(!screen.contains("RMS 826 m on"), "{screen}");
+    assert!(screen.contains("• dive log "), "{screen}");
+    // Beside the verdict, the model calibrated to the log for the design on screen.
+    assert!(screen.contains("≈ calibrated: READY (same)"), "{screen}");
+    assert!(
+        screen.contains("1.65 h · 29.1 mm (drag ×0.4507)"),
+        "{screen}"
+    );
+}
+
+#[test]
+fn another_design_says_whose_dive_the_log_and_its_rms_are() {
+    let mut a = app();
+    a.mission.design.ballast_kg = 450.0;
+    a.recompute();
+    assert!(!a.derived.on_log_dive);
+    assert_eq!(a.derived.logged.0.ballast_kg, 392.0);
+    let screen = text(&drive(&mut a, 120, 40, vec![]));
+    assert!(
+        screen.contains("RMS 826 m on the 392.0 kg dive"),
+        "{screen}"
+    );
+    assert!(screen.contains("• log 392 kg"), "{screen}");
+    // The calibrated column follows the design on screen; the fit is not redone per keystroke.
+    let beside = a.derived.calibrated.as_ref().expect("calibrated beside");
+    assert_eq!(beside.assessment.design.ballast_kg, 450.0);
+    let fitted = a.derived.log_miss.clone();
+    a.mission.design.ballast_kg = 451.0;
+    a.recompute();
+    assert_eq!(a.derived.log_miss, fitted);
+    // Back on the log's design the plain title returns.
+    a.mission.design.ballast_kg = 392.0;
+    a.recompute();
+    assert!(a.derived.on_log_dive);
+}
+
+#[test]
+fn the_calibrated_verdict_shows_when_it_would_differ() {
+    // Through sea water the paper's model fails the descent time; calibrated to the log it
+    // passes: the planner says the verdict would differ.
+    let mut a = seawater_app();
+    let screen = text(&drive(&mut a, 80, 24, vec![]));
+    assert!(!a.derived.assessment.feasible());
+    assert!(screen.contains("≈ calibrated: READY (differs)"), "{screen}");
 }
 
 /// The title's model word and the simulated landing, min, on the screen.
@@ -851,8 +895,10 @@ fn seawater_app() -> App {
 
 #[test]
 fn snapshot_whole_dive_with_every_table_80x24() {
+    // Three rows more than 80×24: the calibrated model's two lines beside the verdict take
+    // the rows of the whole dive there (the dive view, `v`, shows it at 80×24).
     let mut a = seawater_app();
-    let screen = text(&drive(&mut a, 80, 24, vec![]));
+    let screen = text(&drive(&mut a, 80, 27, vec![]));
     let mc = a
         .derived
         .monte_carlo
@@ -898,7 +944,7 @@ fn snapshot_whole_dive_with_every_table_80x24() {
     }
     // The RMS is of the curve drawn: through the sea-water column the model is slower still.
     assert!(a.derived.log_rms_m[0] > 900.0, "{}", a.derived.log_rms_m[0]);
-    insta::assert_snapshot!("seawater_main_80x24", screen);
+    insta::assert_snapshot!("seawater_main_80x27", screen);
 
     let screen = text(&drive(&mut a, 80, 24, chars("vv")));
     assert_eq!(a.view, BodyView::Dive);
@@ -935,8 +981,9 @@ fn snapshot_whole_dive_without_the_optional_tables() {
         "surfaces none: no bottom time planned",
         "drift    none: no [current] profile",
         "uncert.  none: no [uncertainty] table",
-        "surfacing: no bottom time planned",
-        "drift: no current in the mission",
+        // The checks pane gives its last rows to the calibrated model beside the verdict (the
+        // whole dive is in the view beside it).
+        "≈ calibrated: READY (same)",
     ] {
         assert!(screen.contains(want), "{want:?} missing:\n{screen}");
     }

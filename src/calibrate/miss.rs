@@ -109,17 +109,18 @@ impl LogMiss {
             .map(|c| format!("calibrated to {}, {}", self.log, c.value))
     }
 
-    /// A shorter line for the planner's 80 columns (70 characters for a log name of 18).
+    /// A shorter line for the planner's 80 columns (72 characters for a log name of 18, a
+    /// three-digit ballast and landing times).
     pub fn short_line(&self) -> String {
         let model = self
             .model_landing_min
-            .map_or_else(|| "no landing".to_string(), |t| format!("lands {t:.0}"));
+            .map_or_else(|| "no landing".to_string(), |t| format!("{t:.0}"));
         let calibrated = self.calibrated.as_ref().map_or_else(String::new, |c| {
             format!("; calibrated {:.0}", c.landing_min)
         });
         format!(
-            "model misses {} ({:.0} kg dive): {model} vs {:.0} min{calibrated}",
-            self.log, self.log_design.ballast_kg, self.observed_landing_min
+            "{:.0} kg dive {}: model {model}, log {:.0} min{calibrated}",
+            self.log_design.ballast_kg, self.log, self.observed_landing_min
         )
     }
 }
@@ -284,7 +285,7 @@ mod tests {
         );
         assert_eq!(
             miss.short_line(),
-            "model misses sea-trial-2021.csv (392 kg dive): lands 148 vs 96 min; calibrated 99"
+            "392 kg dive sea-trial-2021.csv: model 148, log 96 min; calibrated 99"
         );
         assert!(
             line.contains(

@@ -146,6 +146,15 @@ pub struct Derived {
     /// calibrated figure ([`crate::calibrate::miss`]); like `log_rms_m` it changes only with
     /// the model, so it is computed at load and on `m`, never per keystroke.
     pub log_miss: Option<crate::calibrate::miss::LogMiss>,
+    /// Beside the model in use, where it misses a dive log: the model calibrated to the logs
+    /// for the design on screen ([`crate::calibrate::miss::beside`]; the fit itself is in
+    /// `log_miss`, so a keystroke costs one assessment and one descent more).
+    pub calibrated: Option<crate::calibrate::miss::Beside>,
+    /// The dive the logs recorded (the design and depth the mission was loaded with, or a
+    /// log's own `# dive:` line): the RMS figures and the log-miss line are about it.
+    pub logged: (Design, f64),
+    /// Whether the design and depth on screen are the logged dive's.
+    pub on_log_dive: bool,
     /// The model in use, as the title names it (`paper`, `calibrated (drag ×0.45)`).
     pub model_label: String,
     /// The coefficients everything here was computed with.
@@ -233,7 +242,7 @@ impl App {
             &self.logs,
             self.pareto.as_ref(),
             self.saved,
-            (log_rms_m, log_miss),
+            (log_rms_m, log_miss, self.logged),
             (self.model, self.coefficients),
             (self.view == BodyView::Map).then_some((self.map_quantity, self.screen.map_grid)),
         );
@@ -302,7 +311,11 @@ impl App {
         logs: &[DiveLog],
         pareto: Option<&ParetoSet>,
         saved: (Design, f64),
-        (log_rms_m, log_miss): (Vec<f64>, Option<crate::calibrate::miss::LogMiss>),
+        (log_rms_m, log_miss, logged): (
+            Vec<f64>,
+            Option<crate::calibrate::miss::LogMiss>,
+            (Design, f64),
+        ),
         (model, coefficients): (ModelChoice, Coefficients),
         map: Option<(MapQuantity, (usize, usize))>,
     ) -> Derived {
@@ -346,6 +359,13 @@ impl App {
             }));
         }
         let plan = crate::plan::plan(&physics_model, &design, depth_m, None);
+        let calibrated = log_miss
+            .as_ref()
+            .and_then(|m| crate::calibrate::miss::beside(m, &design, depth_m, sample_interval_s));
+        // The logged dive is the log's own where its `# dive:` line says so.
+        let logged = log_miss
+            .as_ref()
+            .map_or(logged, |m| (m.log_design, m.log_depth_m));
         let monte_carlo = (!mission.uncertainty.is_zero()).then(|| {
             crate::montecarlo::run(
                 &physics_model,
@@ -463,6 +483,9 @@ impl App {
             log_velocity,
             log_rms_m,
             log_miss,
+            calibrated,
+            on_log_dive: (design, depth_m) == logged,
+            logged,
             model_label: coefficients.label(),
             coefficients,
             map: map.map(|(quantity, dims)| DesignMap::new(mission, pareto, quantity, dims)),

@@ -462,6 +462,7 @@ impl App {
             (
                 Self::log_rms(&mission, &logs, saved),
                 Self::log_miss(&mission, &logs, saved),
+                saved,
             ),
             (ModelChoice::Mission, Coefficients::of(&mission)),
             None,

@@ -123,15 +123,15 @@ impl App {
     }
 
     /// The pre-dive sheet for the current design, depth and model, as HTML: the mission's
-    /// planned bottom time, and a Monte Carlo of [`SHEET_SAMPLES`] when it declares
-    /// uncertainties.
+    /// planned bottom time, a Monte Carlo of [`SHEET_SAMPLES`] (as `lander report`'s default),
+    /// the dive logs on the plot and, where the model misses them, the calibrated model's
+    /// column (the fit the planner already holds).
     pub fn sheet_html(&self) -> Result<String, String> {
-        let options =
-            (!self.model_mission.uncertainty.is_zero()).then_some(crate::montecarlo::Options {
-                samples: SHEET_SAMPLES,
-                seed: MONTE_CARLO_SEED,
-                threads: 0,
-            });
+        let options = Some(crate::montecarlo::Options {
+            samples: SHEET_SAMPLES,
+            seed: MONTE_CARLO_SEED,
+            threads: 0,
+        });
         let sheet = crate::report::prepare(
             &crate::physics::Model::new(&self.model_mission),
             &self.source.display_name(),
@@ -140,7 +140,12 @@ impl App {
             None,
             options.as_ref(),
         )
-        .map_err(|e| e.to_string())?;
+        .map_err(|e| e.to_string())?
+        .with_logs(
+            &self.model_mission,
+            &self.logs,
+            self.derived.log_miss.as_ref(),
+        );
         Ok(crate::report::render(
             &sheet,
             crate::report::SheetFormat::Html,

@@ -98,7 +98,17 @@ fn legend<'a>(app: &App, theme: Theme, what: &str) -> Vec<Span<'a>> {
         ));
     }
     if !app.derived.log_depth.is_empty() {
-        let what = if band { "log" } else { what };
+        // Whose dive the log is, when another design is on screen.
+        let what = if !app.derived.on_log_dive {
+            format!(
+                "log {} kg",
+                crate::tui::app::trim_number(app.derived.logged.0.ballast_kg, 0, 1)
+            )
+        } else if band {
+            "log".to_string()
+        } else {
+            what.to_string()
+        };
         spans.push(Span::styled(
             format!("{} {what} ", log_symbol(app.options.marker)),
             theme.color_style(theme.log()),
@@ -109,6 +119,19 @@ fn legend<'a>(app: &App, theme: Theme, what: &str) -> Vec<Span<'a>> {
         theme.color_style(theme.mark()),
     ));
     spans
+}
+
+/// Whose dive the log is, when it is not the design on screen: ` (392 kg dive)`.
+pub fn whose_dive(app: &App) -> String {
+    let d = &app.derived;
+    if d.on_log_dive {
+        String::new()
+    } else {
+        format!(
+            " ({} kg dive)",
+            crate::tui::app::trim_number(d.logged.0.ballast_kg, 1, 3)
+        )
+    }
 }
 
 /// A few words on how the descent ended, for a chart title.
@@ -187,10 +210,22 @@ fn depth(frame: &mut Frame, area: Rect, app: &App, theme: Theme) {
     let o = &d.descent.outcome;
     let head = Span::styled(" Depth vs time ", theme.title());
     let mut titles = Vec::new();
+    // The RMS belongs to the logged dive: said so when another design is on screen.
     if let Some(rms) = d.log_rms_m.first() {
         titles.push(vec![
             head.clone(),
-            Span::raw(format!("· {} · RMS {rms:.0} m", outcome_short(o))),
+            Span::raw(format!(
+                "· {} · RMS {rms:.0} m{}",
+                outcome_short(o),
+                if d.on_log_dive {
+                    String::new()
+                } else {
+                    format!(
+                        " on the{}",
+                        whose_dive(app).trim_end_matches(')').replace(" (", " ")
+                    )
+                }
+            )),
         ]);
     }
     titles.push(vec![

@@ -95,6 +95,44 @@ pub fn check_head_with_probability(c: &Check, p_fail: f64) -> String {
     format!("{symbol} {word} {name:<13}P(fail) {:>5.1}%", p_fail * 100.0)
 }
 
+/// Beside the verdict, where the model misses its dive log: the calibrated model's verdict
+/// and figures for the design on screen, and whether the verdict would differ (the one shown
+/// above is the model in use's).
+pub fn calibrated_lines(app: &App) -> Vec<String> {
+    let d = &app.derived;
+    let Some(c) = &d.calibrated else {
+        return Vec::new();
+    };
+    let a = &c.assessment;
+    let verdict = if a.feasible() { "READY" } else { "NOT READY" };
+    let same = if c.verdict_differs(&d.assessment) {
+        "differs"
+    } else {
+        "same"
+    };
+    let figures = match (a.steady.descent_time_h, a.steady.subsidence_mm) {
+        (Some(t), Some(sub)) => format!("{t:.2} h · {sub:.1} mm"),
+        _ if a.steady.net_weight_kg <= 0.0 => "floats".to_string(),
+        _ => "does not land".to_string(),
+    };
+    let fit = d
+        .log_miss
+        .as_ref()
+        .and_then(|m| m.calibrated.as_ref())
+        .map_or_else(String::new, |f| {
+            format!(
+                " ({})",
+                f.value
+                    .replace("drag scale ", "drag ×")
+                    .replace("weight trim ", "trim ")
+            )
+        });
+    vec![
+        format!("≈ calibrated: {verdict} ({same})"),
+        format!("  {figures}{fit}"),
+    ]
+}
+
 /// The whole dive in three lines: ascent, surfacing, drift; what is missing said in words.
 pub fn dive_lines(app: &App) -> Vec<String> {
     let d = &app.derived;
@@ -201,6 +239,9 @@ pub fn render(frame: &mut Frame, area: Rect, app: &App, theme: Theme) {
             format!("{} {w}", theme::FLAG_SYMBOL),
             theme.warn(),
         )));
+    }
+    for l in calibrated_lines(app) {
+        lines.push(Line::from(Span::styled(l, theme.warn())));
     }
 
     for note in &app.derived.notes {

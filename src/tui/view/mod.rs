@@ -212,9 +212,10 @@ pub fn status_text(app: &App) -> String {
                 .map(|(l, rms)| {
                     let last_min = l.points.last().map_or(0.0, |p| p.t_s / 60.0);
                     format!(
-                        "{}: {} fixes to {last_min:.0} min, RMS {rms:.0} m",
+                        "{}: {} fixes to {last_min:.0} min, RMS {rms:.0} m{}",
                         l.name,
-                        l.points.len()
+                        l.points.len(),
+                        chart::whose_dive(app)
                     )
                 })
                 .collect::<Vec<_>>()
