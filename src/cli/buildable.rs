@@ -78,14 +78,13 @@ pub fn run(
                 },
                 set.designs
             );
-            o.push_str("    N  ballast kg  plate m²  T h    D mm   loading\n");
+            o.push_str("mark       N  ballast kg  plate m²  T h    D mm   loading\n");
             for (i, p) in set.points.iter().enumerate() {
-                let mark = if Some(i) == knee {
-                    "knee"
-                } else if Some(i) == target {
-                    "tgt"
-                } else {
-                    ""
+                let mark = match (Some(i) == knee, Some(i) == target) {
+                    (true, true) => "knee,tgt",
+                    (true, false) => "knee",
+                    (false, true) => "target",
+                    (false, false) => "",
                 };
                 let pieces: Vec<String> = p
                     .loading
@@ -95,7 +94,7 @@ pub fn run(
                     .map(|l| format!("{}×{}", l.count, l.item))
                     .collect();
                 o.push_str(&format!(
-                    "{mark:<4}{:>1}  {:>10.1}  {:>8.2}  {:.3}  {:>5.2}  {}\n",
+                    "{mark:<8}  {:>2}  {:>10.1}  {:>8.2}  {:.3}  {:>5.2}  {}\n",
                     p.point.design.spheres,
                     p.point.design.ballast_kg,
                     p.point.design.plate_area_m2,
@@ -104,9 +103,36 @@ pub fn run(
                     pieces.join(", ")
                 ));
             }
+            let summary = |i: usize| {
+                let p = &set.points[i].point;
+                format!(
+                    "{} spheres, ballast {:.1} kg, plate {:.2} m²: T {:.3} h, D {:.2} mm",
+                    p.design.spheres,
+                    p.design.ballast_kg,
+                    p.design.plate_area_m2,
+                    p.descent_time_h,
+                    p.subsidence_mm
+                )
+            };
+            o.push('\n');
             if let Some(k) = knee {
-                o.push_str("\nKnee design loading list\n");
-                for l in deck::loading_lines(&set.points[k].loading.lines(inv, sphere)) {
+                o.push_str(&format!("knee point: {}\n", summary(k)));
+            }
+            if let (Some(t), Some(i)) = (args.target_time, target) {
+                o.push_str(&format!("nearest {t} h: {}\n", summary(i)));
+            } else if let Some(t) = args.target_time {
+                o.push_str(&format!("nearest {t} h: no buildable design\n"));
+            }
+            let mut lists = Vec::new();
+            lists.extend(knee.map(|k| ("Knee design loading list", k)));
+            lists.extend(
+                target
+                    .filter(|&t| Some(t) != knee)
+                    .map(|t| ("Target design loading list", t)),
+            );
+            for (title, i) in lists {
+                o.push_str(&format!("\n{title}\n"));
+                for l in deck::loading_lines(&set.points[i].loading.lines(inv, sphere)) {
                     o.push_str(&l);
                     o.push('\n');
                 }
