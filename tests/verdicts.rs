@@ -333,3 +333,19 @@ fn the_shipped_calibrated_missions_table_is_current() {
         Some("missions/western-pacific-2021-calibrated.toml")
     );
 }
+
+#[test]
+fn the_sheet_chapter_s_two_column_table_is_what_report_prints() {
+    let chapter = include_str!("../docs/src/sheet.md");
+    let rows: Vec<&str> = chapter
+        .lines()
+        .skip_while(|l| !l.starts_with("| Figure | Mission's model | calibrated"))
+        .take_while(|l| l.starts_with('|'))
+        .collect();
+    assert!(rows.len() >= 4, "{rows:?}");
+    let (code, page, _) = run(&["report", "--format", "md", "--monte-carlo", "0"]);
+    assert_eq!(code, 0);
+    for row in rows {
+        assert!(page.contains(row), "the chapter shows `{row}`; the sheet:\n{page}");
+    }
+}
