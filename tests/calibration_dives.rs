@@ -334,9 +334,10 @@ fn two_ballast_masses_recover_drag_and_weight_trim() {
 /// calibrated mission does not.
 #[test]
 fn a_model_off_its_log_says_so_in_simulate_check_and_the_sheet() {
-    let line = "the model misses its dive log sea-trial-2021.csv: it lands after 250.7 min, the \
-                log after 96.3 (+160 %); calibrated (weight trim +72.3 kg, `lander calibrate \
-                --fit weight-trim`): 100.5 min";
+    let line = "the model misses its dive log sea-trial-2021.csv (5 spheres, ballast 392.0 kg, \
+                plate 0.96 m², 5133 m): for that dive it lands after 250.7 min, the log after \
+                96.3 (+160 %); calibrated (weight trim +72.3 kg, `lander calibrate --fit \
+                weight-trim`): 100.5 min";
     for cmd in ["simulate", "check"] {
         let (_, out, err) = common::run(&[cmd, SEAWATER]);
         assert!(
@@ -384,7 +385,7 @@ fn the_planner_flags_a_model_off_its_log_and_m_clears_it() {
     let miss = a.derived.log_miss.clone().expect("250.7 min against 96.3");
     assert_eq!(
         miss.short_line(),
-        "model misses sea-trial-2021.csv: lands 251 vs 96 min; calibrated 101"
+        "392 kg dive sea-trial-2021.csv: model 251, log 96 min; calibrated 101"
     );
     // A keystroke keeps it as it was (it depends on the model only).
     a.update(Action::Adjust(1, lander::tui::app::Step::Normal));

@@ -52,8 +52,10 @@ fn page_holds_the_figures_of_its_design() {
     ] {
         assert!(page.contains(&expected), "page lacks {expected}");
     }
-    // Not the default design's figures.
-    assert!(!page.contains("392.0 kg"));
+    // Not the default design's figures (the log-miss line names the logged 392 kg dive, which
+    // is not the design on the sheet).
+    assert!(!page.contains("<td>392.0 kg</td>") && !page.contains("(planned 392.0 kg)"));
+    assert!(page.contains("dive log sea-trial-2021.csv (5 spheres, ballast 392.0 kg"));
     assert!(page.starts_with("<!DOCTYPE html>"));
     assert!(page.contains("<svg") && page.contains("class=\"descent\""));
     for blank in [
@@ -170,12 +172,12 @@ fn output_in_a_missing_folder_is_refused_and_nothing_is_written() {
     let (code, _, err) = run(&["report", "--out", dir.path().to_str().expect("utf8")]);
     assert_eq!(code, 2);
     assert!(err.contains("is a folder"), "{err}");
-    // Zero samples and a bad mission leave nothing behind either.
+    // Too many samples and a bad mission leave nothing behind either (0 turns it off).
     let target = dir.path().join("sheet.html");
     let t = target.to_str().expect("utf8");
-    let (code, _, err) = run(&["report", "--monte-carlo", "0", "--out", t]);
+    let (code, _, err) = run(&["report", "--monte-carlo", "1000001", "--out", t]);
     assert_eq!(code, 2);
-    assert!(err.contains("--monte-carlo = 0"), "{err}");
+    assert!(err.contains("from 0 to 1000000"), "{err}");
     let (code, _, _) = run(&["report", "--spheres", "0", "--out", t]);
     assert_eq!(code, 2);
     assert!(!target.exists());

@@ -346,6 +346,9 @@ fn the_sheet_chapter_s_two_column_table_is_what_report_prints() {
     let (code, page, _) = run(&["report", "--format", "md", "--monte-carlo", "0"]);
     assert_eq!(code, 0);
     for row in rows {
-        assert!(page.contains(row), "the chapter shows `{row}`; the sheet:\n{page}");
+        assert!(
+            page.contains(row),
+            "the chapter shows `{row}`; the sheet:\n{page}"
+        );
     }
 }

@@ -472,7 +472,7 @@ pub fn check_lines(checks: &[CheckRow]) -> Vec<String> {
 /// What a failed sinks check means, in words: `it floats: it will not sink`.
 pub fn floats_words(net_weight_kg: Option<f64>) -> &'static str {
     match net_weight_kg {
-        Some(w) if w == 0.0 => "neutral: it will not sink",
+        Some(0.0) => "neutral: it will not sink",
         _ => "it floats: it will not sink",
     }
 }
