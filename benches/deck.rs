@@ -6,7 +6,7 @@ use lander::deck::{budget, cruise, pareto, stations};
 use lander::physics::Model;
 
 fn bench(c: &mut Criterion) {
-    let m = lander::mission::parse(lander::deck::EMBEDDED_DECK, "deck").expect("valid");
+    let m = lander::load::parse(lander::deck::EMBEDDED_DECK, "deck").expect("valid");
     let b = budget::check(&m.components).expect("budget");
     let inv = m.inventory.clone().expect("inventory");
     let stock = inv.check().expect("stock");

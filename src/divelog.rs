@@ -299,47 +299,6 @@ pub fn parse(text: &str, file: &str) -> Result<DiveLog, LogError> {
     })
 }
 
-/// Reads the logs a mission names: paths relative to the mission file's folder, or, for the
-/// embedded default, the logs built into the binary.
-pub fn load_for_mission(
-    mission: &crate::mission::Mission,
-    source: &crate::mission::load::Source,
-) -> Result<Vec<DiveLog>, LogError> {
-    mission
-        .site
-        .dive_logs
-        .iter()
-        .map(|rel| match &source.path {
-            None => EMBEDDED_LOGS
-                .iter()
-                .find(|(p, _)| p == rel)
-                .ok_or_else(|| LogError {
-                    file: rel.clone(),
-                    line: None,
-                    message: "the embedded default names a log that is not built in".into(),
-                })
-                .and_then(|(p, text)| parse(text, p)),
-            Some(mission_path) => {
-                let path = mission_path
-                    .parent()
-                    .unwrap_or(std::path::Path::new("."))
-                    .join(rel);
-                let shown = path.display().to_string();
-                let text = crate::fsutil::read_text(&path).map_err(|e| LogError {
-                    file: shown.clone(),
-                    line: None,
-                    message: format!(
-                        "cannot read the dive log named in {}: {}",
-                        mission_path.display(),
-                        e.strip_prefix(&format!("{shown}: ")).unwrap_or(&e)
-                    ),
-                })?;
-                parse(&text, &shown)
-            }
-        })
-        .collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

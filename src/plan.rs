@@ -12,8 +12,9 @@
 //! - [`crate::montecarlo::run`] → percentiles, failure probability per check and an
 //!   arrival-time band every 5 % of the depth (`band`, for a band around the curve): ~13 ms for
 //!   10 000 samples on two cores, so a few hundred or a thousand samples per keystroke.
-//! - [`crate::report::prepare`] + [`crate::report::render`] → the pre-dive sheet as a
-//!   `String` (write it with [`crate::fsutil::write_atomic`]): ~0.6 ms plus the Monte Carlo.
+//! - the pre-dive sheet (`report::prepare` + `report::render`, a face above that builds on
+//!   these) as a `String` (written with [`crate::fsutil::write_atomic`]): ~0.6 ms plus the
+//!   Monte Carlo.
 //! - [`crate::mission::dive::covers_depth`] checks an edited depth against the profiles.
 
 use crate::mission::Design;

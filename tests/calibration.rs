@@ -48,7 +48,7 @@ fn shipped_calibrated_mission_is_what_its_command_makes() {
 
 #[test]
 fn calibrated_mission_loads_keeps_comments_and_round_trips_through_save() {
-    let (m, source) = mission::load(Some(Path::new(CALIBRATED))).expect("loads");
+    let (m, source) = lander::load::mission(Some(Path::new(CALIBRATED))).expect("loads");
     assert!(m.name.ends_with("(calibrated)"));
     let rec = m.calibration.clone().expect("has a [calibration] table");
     assert_eq!(rec.fit, "drag");
@@ -72,7 +72,7 @@ fn calibrated_mission_loads_keeps_comments_and_round_trips_through_save() {
             .contains("scale = 0.4507 # calibrated by `lander calibrate --fit drag`")
     );
     // The recorded RMS is what the file's model gives against the log it names.
-    let logs = divelog::load_for_mission(&m, &source).expect("its log loads");
+    let logs = lander::load::dive_logs(&m, &source).expect("its log loads");
     let rms = compare::log_rms_m(&m, &m.design, m.site.depth_m, &logs[0]);
     assert!(
         (rms - rec.rms_after_m).abs() < 0.05,
@@ -106,7 +106,10 @@ fn calibrated_mission_loads_keeps_comments_and_round_trips_through_save() {
         log: "sea-trial-2021.csv".into(),
         command: "lander calibrate missions/western-pacific-2021-calibrated.toml".into(),
     };
-    let (_, twice) = calibrate::calibrate_to_text(&source.text, CALIBRATED, &job, &prov).unwrap();
+    let (_, twice) = calibrate::calibrate_to_text(&source.text, CALIBRATED, &job, &prov, &|t| {
+        lander::load::parse(t, CALIBRATED).map_err(|e| e.to_string())
+    })
+    .unwrap();
     assert_eq!(twice.matches("[calibration]").count(), 1);
     assert!(twice.contains("\nname = \"Western Pacific 2021 (calibrated)\"\n"));
     assert!(!twice.contains("(calibrated) (calibrated)"));
@@ -123,7 +126,7 @@ fn the_tui_calls_find_the_calibrated_model() {
     let calibrated = calibrate::calibrated_mission(&m, &log).expect("fits");
     let after = compare::log_rms_m(&calibrated, &m.design, m.site.depth_m, &log);
     assert!(after * 5.0 <= before, "{before} -> {after}");
-    let (shipped, _) = mission::load(Some(Path::new(CALIBRATED))).unwrap();
+    let (shipped, _) = lander::load::mission(Some(Path::new(CALIBRATED))).unwrap();
     assert_eq!(calibrated.drag, shipped.drag);
     // And back: the calibrated file's pre-calibration model is the paper's.
     let paper = calibrate::uncalibrated(&shipped).expect("it is calibrated");
@@ -206,11 +209,11 @@ fn table_3_ramp_runs_give_the_papers_added_mass() {
 #[test]
 fn comparison_follows_the_water_column() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    let (sea, source) = lander::mission::load(Some(
+    let (sea, source) = lander::load::mission(Some(
         &root.join("missions/western-pacific-2021-seawater.toml"),
     ))
     .expect("sea-water mission loads");
-    let log = lander::divelog::load_for_mission(&sea, &source).expect("log")[0].clone();
+    let log = lander::load::dive_logs(&sea, &source).expect("log")[0].clone();
     let depths = lander::calibrate::compare::model_depths_m(&sea, &sea.design, 5133.0, &log);
     let descent =
         lander::physics::simulate(&lander::physics::Model::new(&sea), &sea.design, 5133.0, 1.0);

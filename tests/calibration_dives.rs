@@ -33,7 +33,7 @@ const SEAWATER_COMMAND: [&str; 7] = [
 ];
 
 fn load(path: &str) -> (Mission, mission::load::Source) {
-    mission::load(Some(Path::new(path))).expect("shipped mission loads")
+    lander::load::mission(Some(Path::new(path))).expect("shipped mission loads")
 }
 
 #[test]
@@ -128,7 +128,7 @@ fn calibrated_sea_water_mission_meets_5_percent_and_150_m() {
         m.calibration.as_ref().map(|c| c.fit.as_str()),
         Some("weight-trim")
     );
-    let log = &lander::divelog::load_for_mission(&m, &source).expect("its log")[0];
+    let log = &lander::load::dive_logs(&m, &source).expect("its log")[0];
     let c = compare::compare(&m, &m.design, m.site.depth_m, log, None).expect("compares");
     let observed = c.observed_landing_min.expect("the log reaches the seabed");
     let model = c.model_landing_min.expect("the model lands");
@@ -163,7 +163,7 @@ fn calibrated_sea_water_mission_meets_5_percent_and_150_m() {
 #[test]
 fn one_dive_cannot_fit_drag_and_weight_trim() {
     let (sea, source) = load(SEAWATER);
-    let log = &lander::divelog::load_for_mission(&sea, &source).unwrap()[0];
+    let log = &lander::load::dive_logs(&sea, &source).unwrap()[0];
     let e = calibrate::calibrate(&sea, &sea.design, 5133.0, log, FitKind::DragWeightTrim)
         .unwrap_err()
         .to_string();

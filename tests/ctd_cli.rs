@@ -196,7 +196,7 @@ fn a_cast_mission_with_a_missing_cast_is_refused_with_both_files() {
 fn the_loader_takes_the_latitude_from_the_mission_when_given() {
     let dir = tempfile::tempdir().expect("tmp");
     let m = cast_mission(dir.path(), "north-pacific-small.cnv");
-    let (mission, _) = lander::mission::load(Some(&m)).expect("loads");
+    let (mission, _) = lander::load::mission(Some(&m)).expect("loads");
     let info = mission.water.cast_info.as_ref().expect("cast read");
     assert!(info.latitude_from_cast);
     assert!((mission.water.latitude_deg - 39.2705).abs() < 1e-3);
@@ -209,7 +209,7 @@ fn the_loader_takes_the_latitude_from_the_mission_when_given() {
         text.replace("model = \"cast\"", "model = \"cast\"\nlatitude_deg = 10.0"),
     )
     .expect("write");
-    let (mission, _) = lander::mission::load(Some(&m)).expect("loads");
+    let (mission, _) = lander::load::mission(Some(&m)).expect("loads");
     assert_eq!(mission.water.latitude_deg, 10.0);
     assert!(
         !mission
@@ -227,7 +227,7 @@ fn the_loader_takes_the_latitude_from_the_mission_when_given() {
         text.replace("latitude_deg = 10.0", "depth_m = [0.0, 10.0]"),
     )
     .expect("write");
-    let e = lander::mission::load(Some(&m)).expect_err("profile beside a cast");
+    let e = lander::load::mission(Some(&m)).expect_err("profile beside a cast");
     assert!(e.to_string().contains("water.depth_m"), "{e}");
 }
 
@@ -235,7 +235,7 @@ fn the_loader_takes_the_latitude_from_the_mission_when_given() {
 fn the_cast_column_is_the_cast_density_and_denser_deep_water_lands_later() {
     let dir = tempfile::tempdir().expect("tmp");
     let m = cast_mission(dir.path(), "north-pacific-small.cnv");
-    let (mission, _) = lander::mission::load(Some(&m)).expect("loads");
+    let (mission, _) = lander::load::mission(Some(&m)).expect("loads");
     let model = lander::physics::Model::new(&mission);
     let bytes = std::fs::read(fixture("north-pacific-small.cnv")).expect("fixture");
     let cast = lander::ctd::cnv::parse(&bytes).expect("parses");

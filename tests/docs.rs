@@ -722,7 +722,7 @@ fn value_text(item: &toml_edit::Item) -> String {
 
 /// The first message about `key` when `text` is parsed, if the mission is refused.
 fn refusal(text: &str, key: &str) -> Option<Result<String, String>> {
-    match lander::mission::load::parse(text, "probe.toml") {
+    match lander::load::parse(text, "probe.toml") {
         Ok(_) => None,
         Err(lander::mission::MissionError::Invalid {
             key: k, allowed, ..
@@ -810,7 +810,7 @@ fn default_of(doc: &toml_edit::DocumentMut, table: &str, key: &str) -> (bool, St
     if let Some(t) = table_mut(&mut d, table) {
         t.remove(key);
     }
-    match lander::mission::load::parse(&d.to_string(), "probe.toml") {
+    match lander::load::parse(&d.to_string(), "probe.toml") {
         Err(_) => (true, String::new()),
         Ok(m) => {
             let mut v = serde_json::to_value(&m).ok();

@@ -56,7 +56,7 @@ fn the_cast_with_a_non_ascii_month_parses_or_is_refused() {
 #[test]
 fn every_kept_input_of_the_text_parsers_parses_or_is_refused() {
     for (_, bytes) in inputs("mission") {
-        let _ = lander::mission::load::parse(&String::from_utf8_lossy(&bytes), "m.toml");
+        let _ = lander::load::parse(&String::from_utf8_lossy(&bytes), "m.toml");
     }
     for (_, bytes) in inputs("divelog") {
         let _ = lander::divelog::parse(&String::from_utf8_lossy(&bytes), "d.csv");

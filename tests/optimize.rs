@@ -112,7 +112,7 @@ fn every_shipped_set_matches_a_fresh_run_of_its_mission() {
     for (path, text) in pareto_file::SHIPPED {
         let name = Path::new(path).file_stem().unwrap().to_str().unwrap();
         let mission_path = root.join("missions").join(format!("{name}.toml"));
-        let (m, _) = lander::mission::load(Some(&mission_path)).unwrap();
+        let (m, _) = lander::load::mission(Some(&mission_path)).unwrap();
         let fresh = optimize::optimize(&m, &settings_of(&m), |_| {}).unwrap();
         assert!(
             pareto_file::to_csv(&fresh) == *text,
@@ -453,7 +453,7 @@ fn a_changed_depth_moves_the_front() {
 fn a_water_profile_mission_has_no_closed_form_front() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let path = root.join("missions/western-pacific-2021-seawater.toml");
-    let (m, _) = lander::mission::load(Some(&path)).unwrap();
+    let (m, _) = lander::load::mission(Some(&path)).unwrap();
     assert_eq!(
         lander::optimize::front::ExactFront::of(&m).unwrap_err(),
         lander::optimize::front::FrontError::NotClosedForm

@@ -346,7 +346,7 @@ fn save_writes_the_file_which_reloads_to_the_same_design_and_keeps_comments() {
     let screen = text(&drive(&mut a, 80, 24, keys));
     assert!(screen.contains("saved to"), "{screen}");
     assert!(!a.modified());
-    let (m, _) = mission::load(Some(&path)).expect("reloads");
+    let (m, _) = lander::load::mission(Some(&path)).expect("reloads");
     assert_eq!(m.design, a.mission.design);
     assert_eq!(m.design.spheres, 4);
     assert_eq!(m.design.ballast_kg, 402.0);
@@ -392,7 +392,7 @@ fn save_of_the_embedded_default_asks_for_a_path() {
     keys.push(key(KeyCode::Enter));
     drive(&mut a, 80, 24, keys);
     assert_eq!(a.mode, Mode::Normal);
-    let (m, _) = mission::load(Some(&path)).expect("reloads");
+    let (m, _) = lander::load::mission(Some(&path)).expect("reloads");
     assert_eq!(m.design.spheres, 4);
     assert!(
         std::fs::read_to_string(&path)
@@ -402,7 +402,7 @@ fn save_of_the_embedded_default_asks_for_a_path() {
     // Saving again goes to that file without asking.
     drive(&mut a, 80, 24, chars("ls"));
     assert_eq!(a.mode, Mode::Normal);
-    let (m, _) = mission::load(Some(&path)).expect("reloads");
+    let (m, _) = lander::load::mission(Some(&path)).expect("reloads");
     assert_eq!(m.design.spheres, 5);
 }
 
@@ -420,7 +420,7 @@ fn save_as_asks_before_overwriting_another_file() {
     assert_eq!(std::fs::read_to_string(&other).expect("read"), "precious");
     drive(&mut a, 80, 24, vec![key(KeyCode::Enter)]);
     assert!(
-        mission::load(Some(&other)).is_ok(),
+        lander::load::mission(Some(&other)).is_ok(),
         "overwritten on the second Enter"
     );
 }

@@ -8,7 +8,7 @@ fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
     };
-    if let Ok(mission) = lander::mission::load::parse(text, "fuzz.toml") {
+    if let Ok(mission) = lander::load::parse(text, "fuzz.toml") {
         // A mission that validates has a fingerprint (every field is hashed).
         assert_eq!(mission.model_fingerprint().len(), 16);
     }

@@ -24,6 +24,7 @@ use nalgebra::{DMatrix, DVector};
 
 use super::compare::{self, Comparison};
 use crate::divelog::DiveLog;
+pub use crate::mission::schema::FitKind;
 use crate::mission::{Design, Mission};
 use crate::physics::Model;
 
@@ -60,20 +61,6 @@ pub const SIGNIFICANT_DIGITS: i32 = 4;
 
 /// The weight trim is rounded to this many kg (a tenth of a kilogram is below any deck scale).
 pub const TRIM_RESOLUTION_KG: f64 = 0.1;
-
-/// What a calibration fits.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum FitKind {
-    /// Only the drag scale (`drag.scale`).
-    #[default]
-    Drag,
-    /// Only the net-weight trim (`lander.weight_trim_kg`).
-    WeightTrim,
-    /// The drag scale and the weight trim: needs dives at two or more net weights.
-    DragWeightTrim,
-    /// The drag scale and the added mass (`lander.added_mass_kg`).
-    DragAddedMass,
-}
 
 /// One fitted parameter.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -163,16 +150,6 @@ impl Parameter {
 }
 
 impl FitKind {
-    /// The name used on the command line and in files.
-    pub fn name(self) -> &'static str {
-        match self {
-            FitKind::Drag => "drag",
-            FitKind::WeightTrim => "weight-trim",
-            FitKind::DragWeightTrim => "drag+weight-trim",
-            FitKind::DragAddedMass => "drag+added-mass",
-        }
-    }
-
     /// The parameters fitted, in order.
     pub fn fitted(self) -> &'static [Parameter] {
         match self {
@@ -186,23 +163,6 @@ impl FitKind {
     /// Number of parameters fitted.
     pub fn parameters(self) -> usize {
         self.fitted().len()
-    }
-}
-
-impl std::str::FromStr for FitKind {
-    type Err = String;
-
-    /// Parses `drag`, `weight-trim`, `drag+weight-trim` or `drag+added-mass`.
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s {
-            "drag" => Ok(FitKind::Drag),
-            "weight-trim" => Ok(FitKind::WeightTrim),
-            "drag+weight-trim" => Ok(FitKind::DragWeightTrim),
-            "drag+added-mass" => Ok(FitKind::DragAddedMass),
-            other => Err(format!(
-                "`{other}`: allowed fits are drag, weight-trim, drag+weight-trim and drag+added-mass"
-            )),
-        }
     }
 }
 

@@ -217,12 +217,14 @@ pub struct Job<'a> {
 /// Calibrates `job` and returns the calibration with the calibrated file's text (made from
 /// `base_text`, the mission's text; `file` names it): the library path behind
 /// `lander calibrate --write`, and the one the test that keeps the shipped calibrated mission
-/// current calls.
+/// current calls. `reload` reads a mission text back (the loader's `load::parse_with`,
+/// with the mission's cast): the calibrated text must load back as the fitted model.
 pub fn calibrate_to_text(
     base_text: &str,
     file: &str,
     job: &Job<'_>,
     provenance: &Provenance,
+    reload: &dyn Fn(&str) -> Result<Mission, String>,
 ) -> Result<(Calibration, String), String> {
     let dive = Dive {
         design: job.design,
@@ -237,13 +239,12 @@ pub fn calibrate_to_text(
         job.fit,
         job.options,
         provenance,
-        &|path: &str| Err(format!("cannot read the cast {path}: no folder given")),
+        reload,
     )
 }
 
 /// Like [`calibrate_to_text`] for several dives fitted together (`lander calibrate --log A
-/// --log B`); `read_cast` reads the CTD cast of a `model = "cast"` mission when the calibrated
-/// text is loaded back (see [`crate::mission::load::parse_with`]).
+/// --log B`).
 #[allow(clippy::too_many_arguments)]
 pub fn calibrate_dives_to_text(
     base_text: &str,
@@ -253,14 +254,13 @@ pub fn calibrate_dives_to_text(
     fit: FitKind,
     options: FitOptions,
     provenance: &Provenance,
-    read_cast: &dyn Fn(&str) -> Result<Vec<u8>, String>,
+    reload: &dyn Fn(&str) -> Result<Mission, String>,
 ) -> Result<(Calibration, String), String> {
     let c = calibrate_dives(mission, dives, fit, options).map_err(|e| e.to_string())?;
     let text =
         calibrated_text(base_text, file, mission, &c, provenance).map_err(|e| e.to_string())?;
     // The file must load back as the calibrated mission before anyone writes it.
-    let reloaded =
-        crate::mission::load::parse_with(&text, file, read_cast).map_err(|e| e.to_string())?;
+    let reloaded = reload(&text)?;
     if reloaded.drag != c.mission.drag || reloaded.lander != c.mission.lander {
         return Err(format!(
             "{file}: the calibrated text does not load back as the fitted model"

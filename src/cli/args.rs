@@ -56,7 +56,7 @@ pub struct Resolved {
 impl DesignArgs {
     /// Loads the mission and applies the overrides, validating them as the file's values are.
     pub fn resolve(&self) -> Result<Resolved, CliError> {
-        let (mission, source) = mission::load(self.mission.as_deref())?;
+        let (mission, source) = crate::load::mission(self.mission.as_deref())?;
         let mut design = mission.design;
         let mut depth_m = mission.site.depth_m;
         let bad = |e: mission::FieldError| CliError::Usage(e.to_string());

@@ -4,7 +4,6 @@
 use std::process::ExitCode;
 
 use super::args::Format;
-use super::optimize::OptimizeArgs;
 use super::{CliError, EXIT_CHECK_FAILED, EXIT_OK, print};
 use crate::deck::{self, budget, pareto};
 use crate::fsutil::write_atomic;
@@ -12,9 +11,22 @@ use crate::mission::Mission;
 use crate::optimize::nsga2::Settings;
 use crate::physics::Model;
 
+/// The options of `lander optimize` the buildable search reads.
+#[derive(Debug, Clone, Copy)]
+pub struct BuildableArgs<'a> {
+    /// `--target-time`, h: also report the buildable design nearest to it.
+    pub target_time: Option<f64>,
+    /// `--format`.
+    pub format: Format,
+    /// `--out`: where the CSV of the set goes.
+    pub out: Option<&'a std::path::PathBuf>,
+    /// `--force`: replace a read-only `--out`.
+    pub force: bool,
+}
+
 /// Runs the buildable search on `mission` (its site depth already overridden by `--depth`).
 pub fn run(
-    args: &OptimizeArgs,
+    args: &BuildableArgs<'_>,
     mission: &Mission,
     file: &str,
     settings: &Settings,
@@ -114,7 +126,7 @@ pub fn run(
             o
         }
     };
-    if let Some(out) = &args.out {
+    if let Some(out) = args.out {
         let body = csv(&set, inv, sphere).map_err(|e| CliError::Output(e.to_string()))?;
         write_atomic(out, body.as_bytes()).map_err(CliError::Output)?;
     }

@@ -11,7 +11,7 @@ use super::args::{DesignArgs, Resolved};
 use super::compare::load_log;
 use super::{CliError, EXIT_OK};
 use crate::calibrate::{self, Calibration, Dive, FitKind, Parameter, Provenance};
-use crate::divelog::{self, DiveLog};
+use crate::divelog::DiveLog;
 use crate::mission::Design;
 
 /// Output format of `calibrate` and the `fit-*` commands.
@@ -411,7 +411,7 @@ fn load_logs(
                 resolved.source.display_name()
             )));
         }
-        let logs = divelog::load_for_mission(&resolved.mission, &resolved.source)
+        let logs = crate::load::dive_logs(&resolved.mission, &resolved.source)
             .map_err(|e| CliError::Usage(e.to_string()))?;
         return Ok(logs
             .into_iter()
@@ -489,14 +489,17 @@ pub fn prepare(args: &CalibrateArgs) -> Result<Prepared, CliError> {
             max_iterations: args.max_iterations,
         },
         &provenance,
-        &crate::mission::load::cast_reader(
-            resolved
-                .source
-                .path
-                .as_deref()
-                .and_then(std::path::Path::parent)
-                .map(std::path::Path::to_path_buf),
-        ),
+        &|text: &str| {
+            let read_cast = crate::load::cast_reader(
+                resolved
+                    .source
+                    .path
+                    .as_deref()
+                    .and_then(std::path::Path::parent)
+                    .map(std::path::Path::to_path_buf),
+            );
+            crate::load::parse_with(text, &out_name, &read_cast).map_err(|e| e.to_string())
+        },
     )
     .map_err(CliError::Usage)?;
     drop(dives);
@@ -513,14 +516,14 @@ pub fn prepare(args: &CalibrateArgs) -> Result<Prepared, CliError> {
 /// another folder may no longer find them. Says so on standard error (the file is still valid).
 fn warn_if_logs_do_not_resolve(path: &std::path::Path, text: &str) {
     let shown = path.display().to_string();
-    let Ok(m) = crate::mission::parse(text, &shown) else {
+    let Ok(m) = crate::load::parse(text, &shown) else {
         return;
     };
     let source = crate::mission::load::Source {
         path: Some(path.to_path_buf()),
         text: text.to_string(),
     };
-    if let Err(e) = crate::divelog::load_for_mission(&m, &source) {
+    if let Err(e) = crate::load::dive_logs(&m, &source) {
         eprintln!(
             "lander: warning: {shown}: its site.dive_logs do not resolve from its folder ({e}); \
              edit the paths or write it beside the original"
@@ -564,7 +567,7 @@ pub fn log_miss(resolved: &Resolved) -> Option<calibrate::miss::LogMiss> {
     if resolved.mission.site.dive_logs.is_empty() {
         return None;
     }
-    let logs = divelog::load_for_mission(&resolved.mission, &resolved.source).ok()?;
+    let logs = crate::load::dive_logs(&resolved.mission, &resolved.source).ok()?;
     calibrate::miss::check(&resolved.mission, &logs)
 }
 

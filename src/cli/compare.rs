@@ -67,7 +67,7 @@ pub fn load_log(log: Option<&Path>, resolved: &Resolved) -> Result<(DiveLog, Str
             };
             let mut only_first = resolved.mission.clone();
             only_first.site.dive_logs.truncate(1);
-            let logs = divelog::load_for_mission(&only_first, &resolved.source)
+            let logs = crate::load::dive_logs(&only_first, &resolved.source)
                 .map_err(|e| CliError::Usage(e.to_string()))?;
             let log = logs.into_iter().next().ok_or_else(|| {
                 CliError::Usage(format!("{first}: the mission's dive log could not be read"))

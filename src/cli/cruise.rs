@@ -65,11 +65,11 @@ pub fn run(args: &CruiseArgs) -> Result<ExitCode, CliError> {
         .map_err(|e| CliError::Usage(e.to_string()))?;
     let (m, mission_file) = match &args.mission {
         Some(p) => {
-            let (m, src) = mission::load(Some(p))?;
+            let (m, src) = crate::load::mission(Some(p))?;
             (m, src.display_name())
         }
         None => (
-            mission::parse(deck::EMBEDDED_DECK, deck::EMBEDDED_DECK_NAME)?,
+            crate::load::parse(deck::EMBEDDED_DECK, deck::EMBEDDED_DECK_NAME)?,
             deck::EMBEDDED_DECK_NAME.to_string(),
         ),
     };

@@ -350,7 +350,7 @@ pub fn cast_mission_text(
 
 /// `--write`: a mission that uses the cast, checked by loading it before it is written.
 fn write_mission(a: &CtdArgs, r: &Read, out: &Path) -> Result<(), CliError> {
-    let (_, source) = crate::mission::load(a.mission.as_deref())?;
+    let (_, source) = crate::load::mission(a.mission.as_deref())?;
     let dir = match out.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
@@ -373,6 +373,6 @@ fn write_mission(a: &CtdArgs, r: &Read, out: &Path) -> Result<(), CliError> {
     let shown = out.display().to_string();
     let cast_bytes = std::fs::read(&a.file)
         .map_err(|e| CliError::Usage(format!("{}: cannot read: {e}", a.file.display())))?;
-    crate::mission::load::parse_with(&text, &shown, &|_| Ok(cast_bytes.clone()))?;
+    crate::load::parse_with(&text, &shown, &|_| Ok(cast_bytes.clone()))?;
     crate::fsutil::write_atomic(out, text.as_bytes()).map_err(CliError::Output)
 }

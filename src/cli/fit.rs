@@ -11,7 +11,7 @@ use super::args::Format;
 use super::compare::read_text;
 use super::{CliError, EXIT_OK, print};
 use crate::calibrate::coeffs::{self, DragTarget, LinearFit};
-use crate::mission::{self, save};
+use crate::mission::save;
 
 /// Arguments shared by the `fit-*` commands.
 #[derive(Debug, Clone, Args)]
@@ -172,11 +172,11 @@ fn csv_rows(r: &FitReport) -> Result<String, csv::Error> {
 
 /// Applies `edits` to the starting mission and writes it to `out` after checking it loads.
 fn write_mission(args: &FitArgs, out: &Path, edits: &[save::Edit]) -> Result<String, CliError> {
-    let (_, source) = mission::load(args.mission.as_deref())?;
+    let (_, source) = crate::load::mission(args.mission.as_deref())?;
     let shown = out.display().to_string();
     let text =
         save::apply(&source.text, edits, &shown).map_err(|e| CliError::Usage(e.to_string()))?;
-    mission::parse(&text, &shown).map_err(|e| {
+    crate::load::parse(&text, &shown).map_err(|e| {
         CliError::Usage(format!(
             "the fitted coefficients do not make a valid mission: {e}"
         ))

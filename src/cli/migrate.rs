@@ -8,7 +8,6 @@ use clap::Args;
 
 use super::{CliError, EXIT_OK, print};
 use crate::fsutil::write_atomic;
-use crate::mission;
 
 /// Arguments of `migrate`.
 #[derive(Debug, Clone, Args)]
@@ -23,11 +22,11 @@ pub struct MigrateArgs {
 
 /// Runs `migrate`: the file must load; the migrated text must load too before it is written.
 pub fn run(args: &MigrateArgs) -> Result<ExitCode, CliError> {
-    let (_, source) = mission::load(Some(&args.file))?;
+    let (_, source) = crate::load::mission(Some(&args.file))?;
     let name = source.display_name();
     let text = crate::deck::migrate::migrate(&source.text, &name)
         .map_err(|e| CliError::Usage(e.to_string()))?;
-    mission::parse(&text, &format!("{name} (migrated)"))?;
+    crate::load::parse(&text, &format!("{name} (migrated)"))?;
     match &args.write {
         Some(out) => write_atomic(out, text.as_bytes()).map_err(CliError::Output)?,
         None => print(&text),

@@ -290,7 +290,7 @@ pub fn run(args: &OptimizeArgs) -> Result<ExitCode, CliError> {
     if let Some(path) = &args.out {
         super::output::check_out("--out", path, args.force)?;
     }
-    let (mut mission, source) = mission::load(args.mission.as_deref())?;
+    let (mut mission, source) = crate::load::mission(args.mission.as_deref())?;
     let usage = |e: mission::FieldError| CliError::Usage(e.to_string());
     if let Some(d) = args.depth {
         validate::depth("--depth", d).map_err(usage)?;
@@ -319,7 +319,13 @@ pub fn run(args: &OptimizeArgs) -> Result<ExitCode, CliError> {
     positive("--target-time", args.target_time, "h")?;
     positive("--target-subsidence", args.target_subsidence, "mm")?;
     if args.buildable {
-        return super::buildable::run(args, &mission, &source.display_name(), &settings);
+        let options = super::buildable::BuildableArgs {
+            target_time: args.target_time,
+            format: args.format,
+            out: args.out.as_ref(),
+            force: args.force,
+        };
+        return super::buildable::run(&options, &mission, &source.display_name(), &settings);
     }
 
     let start = Instant::now();

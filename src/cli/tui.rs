@@ -8,7 +8,6 @@ use clap::{Args, ValueEnum};
 use ratatui::symbols::Marker;
 
 use super::{CliError, EXIT_OK};
-use crate::mission;
 use crate::tui::{App, Options};
 
 /// Chart marker, for fonts without Braille.
@@ -90,8 +89,8 @@ pub fn colors_allowed(no_color_flag: bool, no_color_env: Option<&std::ffi::OsStr
 
 /// Loads the mission and its dive logs into a planner (no terminal involved).
 pub fn build_app(args: &TuiArgs) -> Result<App, CliError> {
-    let (mission, source) = mission::load(args.mission.as_deref())?;
-    let logs = crate::divelog::load_for_mission(&mission, &source).map_err(|e| e.to_string());
+    let (mission, source) = crate::load::mission(args.mission.as_deref())?;
+    let logs = crate::load::dive_logs(&mission, &source).map_err(|e| e.to_string());
     let options = Options {
         marker: args.marker.into(),
         color: colors_allowed(args.no_color, std::env::var_os("NO_COLOR").as_deref()),

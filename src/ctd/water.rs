@@ -13,6 +13,7 @@ use std::path::Path;
 
 use super::cnv;
 use super::profile::{self, Options};
+pub use crate::mission::dive::CastInfo;
 use crate::mission::dive::{SalinityScale, TemperatureScale, WaterModel};
 use crate::mission::validate::err;
 use crate::mission::{Design, FieldError, Mission};
@@ -23,27 +24,6 @@ use crate::physics::{self, Model, Outcome};
 pub const HOLD_TO_M: f64 = 11_000.0;
 /// The density change of the held deep water the warning reports the effect of, kg/m³.
 pub const DEEP_DENSITY_STEP_KG_M3: f64 = 0.05;
-
-/// What the loader read from a cast, kept with the mission's `[water]`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct CastInfo {
-    /// The path as written in the mission (`cast = "..."`).
-    pub path: String,
-    /// The file name, for short displays.
-    pub name: String,
-    /// Depth of the deepest bin, m: the cast's data stops here.
-    pub stops_at_m: f64,
-    /// Deepest pressure of the cast, dbar.
-    pub max_pressure_dbar: f64,
-    /// Scans in the bins.
-    pub scans_kept: usize,
-    /// Scans in the file.
-    pub scans: usize,
-    /// Whether the latitude came from the cast (else from the mission).
-    pub latitude_from_cast: bool,
-    /// Absolute Salinity (g/kg) and Conservative Temperature (°C) held below the cast.
-    pub deepest: (f64, f64),
-}
 
 /// Whether the mission text sets `water.latitude_deg` itself.
 fn mission_gives(text: &str, key: &str) -> bool {

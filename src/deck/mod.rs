@@ -13,53 +13,16 @@ pub mod stations;
 use crate::mission::validate::err;
 use crate::mission::{FieldError, Mission};
 
-/// Checks a mission's deck tables: schema 1 has none; in schema 2 the budget, the inventory
-/// (it must build at least one design in the search space, or the error says what is missing),
-/// the ship and the depth-rating safety factor.
+/// Checks what mission validation ([`crate::mission::validate::deck_tables`]) cannot: that a
+/// schema-2 mission's inventory builds at least one design in the search space (or the error
+/// says what is missing). The loader runs it after the mission's own checks.
 pub fn validate(m: &Mission) -> Result<(), FieldError> {
-    let deck = !m.components.is_empty() || m.inventory.is_some() || m.ship.is_some();
-    if m.schema != schema2::SCHEMA_BUDGET {
-        if deck {
-            let key = if !m.components.is_empty() {
-                "component"
-            } else if m.inventory.is_some() {
-                "inventory"
-            } else {
-                "ship"
-            };
-            return Err(err(
-                key,
-                "(given)",
-                "needs schema = 2 (a buoyancy budget); `lander migrate` rewrites a schema-1 file",
-            ));
-        }
-        if let Some(f) = m.limits.depth_rating_safety_factor {
-            return Err(err(
-                "limits.depth_rating_safety_factor",
-                f,
-                "needs schema = 2 (component depth ratings)",
-            ));
-        }
+    let Some(inv) = &m.inventory else {
         return Ok(());
-    }
-    budget::check(&m.components)?;
-    if let Some(f) = m.limits.depth_rating_safety_factor {
-        crate::mission::validate::range(
-            "limits.depth_rating_safety_factor",
-            f,
-            Some((1.0, false)),
-            Some((10.0, false)),
-            "",
-        )?;
-    }
-    if let Some(ship) = &m.ship {
-        schema2::check_ship(ship)?;
-    }
-    if let Some(inv) = &m.inventory {
-        let stock = inv.check()?;
-        if let Err(e) = inventory::space(inv, &stock, &m.search) {
-            return Err(err("inventory", "(as listed)", e.to_string()));
-        }
+    };
+    let stock = inv.check()?;
+    if let Err(e) = inventory::space(inv, &stock, &m.search) {
+        return Err(err("inventory", "(as listed)", e.to_string()));
     }
     Ok(())
 }

@@ -293,7 +293,7 @@ mod tests {
 
     #[test]
     fn nsga2_over_piece_counts_finds_only_buildable_feasible_designs_of_the_exact_set() {
-        let m = crate::mission::parse(crate::deck::EMBEDDED_DECK, "deck").unwrap();
+        let m = crate::load::parse(crate::deck::EMBEDDED_DECK, "deck").unwrap();
         let b = budget::check(&m.components).unwrap();
         let inv = m.inventory.clone().unwrap();
         let stock = inv.check().unwrap();

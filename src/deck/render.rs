@@ -4,8 +4,8 @@
 use std::fmt::Write as _;
 
 use super::cruise::{Cruise, StationPlan};
+use crate::html::escape_html;
 use crate::montecarlo::MonteCarlo;
-use crate::report::escape_html;
 
 /// Binomial standard error of a failure fraction `p` from `n` samples: `sqrt(p(1−p)/n)`; with
 /// no failure seen, the rule-of-three 95 % upper bound `3/n` is what `0 ± x` should be read as.
@@ -338,7 +338,8 @@ pub fn timeline_svg(c: &Cruise) -> String {
 }
 
 /// One printable HTML: the cruise summary page (table and timeline), then `sheets` — each
-/// station's pre-dive sheet as rendered by [`crate::report::render`] — one page each.
+/// station's pre-dive sheet as the face that calls this rendered it (`report::render`) — one page
+/// each.
 pub fn html(c: &Cruise, sheets: &[String]) -> String {
     let style = sheets
         .first()

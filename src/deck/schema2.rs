@@ -8,33 +8,13 @@
 //! the physics sees the same `Mission` either way. Every insertion is recorded, so a parse
 //! error's byte offset maps back to the user's own text ([`Expanded::original_offset`]).
 
-use serde::{Deserialize, Serialize};
+use serde::Deserialize;
 
 use super::budget::{self, Component, Equivalent};
 use crate::mission::FieldError;
-use crate::mission::validate::{err, range};
-
-/// The schema version with a buoyancy budget.
-pub const SCHEMA_BUDGET: u32 = 2;
-
-/// The `[ship]` table.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Ship {
-    /// Safe working load of the crane or A-frame that lifts the lander over the side, kg.
-    pub safe_working_load_kg: f64,
-}
-
-/// Checks the `[ship]` table.
-pub fn check_ship(ship: &Ship) -> Result<(), FieldError> {
-    range(
-        "ship.safe_working_load_kg",
-        ship.safe_working_load_kg,
-        Some((0.0, true)),
-        Some((1_000_000.0, false)),
-        "kg",
-    )
-}
+pub use crate::mission::schema::SCHEMA_BUDGET;
+pub use crate::mission::ship::{Ship, check as check_ship};
+use crate::mission::validate::err;
 
 /// The parts of a schema-2 file the expansion reads (everything else is left to the schema).
 #[derive(Debug, Deserialize)]

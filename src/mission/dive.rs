@@ -23,7 +23,7 @@ pub enum WaterModel {
     /// polynomial, Roquet et al. 2015), pressure from depth and latitude by `gsw::p_from_z`.
     Teos10,
     /// The profile of a CTD cast (`cast = "PATH.cnv"`, relative to the mission file), read by
-    /// the mission loader ([`crate::ctd::water`]) into the same TEOS-10 table as `teos10`.
+    /// the mission loader (`ctd::water`, a layer above) into the same TEOS-10 table as `teos10`.
     Cast,
 }
 
@@ -74,9 +74,9 @@ pub struct WaterSpec {
     /// `model = "cast"`: the Sea-Bird `.cnv` file, relative to the mission file's folder.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub cast: Option<String>,
-    /// What the loader read from the cast (not in the file; filled by [`crate::ctd::water`]).
+    /// What the loader read from the cast (not in the file; filled by `ctd::water` on loading).
     #[serde(skip)]
-    pub cast_info: Option<crate::ctd::water::CastInfo>,
+    pub cast_info: Option<CastInfo>,
 }
 
 /// How the net buoyancies of `[lander]` change with water density and depth (`[buoyancy]`).
@@ -475,4 +475,25 @@ fn validate_current(m: &Mission) -> Result<(), FieldError> {
         )?;
     }
     Ok(())
+}
+
+/// What the loader read from a cast, kept with the mission's `[water]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CastInfo {
+    /// The path as written in the mission (`cast = "..."`).
+    pub path: String,
+    /// The file name, for short displays.
+    pub name: String,
+    /// Depth of the deepest bin, m: the cast's data stops here.
+    pub stops_at_m: f64,
+    /// Deepest pressure of the cast, dbar.
+    pub max_pressure_dbar: f64,
+    /// Scans in the bins.
+    pub scans_kept: usize,
+    /// Scans in the file.
+    pub scans: usize,
+    /// Whether the latitude came from the cast (else from the mission).
+    pub latitude_from_cast: bool,
+    /// Absolute Salinity (g/kg) and Conservative Temperature (°C) held below the cast.
+    pub deepest: (f64, f64),
 }

@@ -1,7 +1,10 @@
-//! Parsing a mission from TOML text, with every error tied to a line and column.
+//! A mission's TOML text: the embedded default, reading the schema from a text with every
+//! error tied to a line, column and key, and [`Source`], a text with where it came from.
+//! Pure: reading the file and the files it names (a cast, dive logs) and expanding schema 2
+//! is the loader's (`load`, in the assembly layer above).
 
 use super::error::{FieldError, Location, MissionError};
-use super::schema::Mission;
+use super::schema::{Mission, SCHEMA_BUDGET};
 use super::validate;
 
 /// The shipped default mission (the paper's lander at the 2021 sea-trial site), built into the
@@ -139,7 +142,8 @@ fn key_span_in(table: &toml_edit::Table, key: &str) -> Option<std::ops::Range<us
     span
 }
 
-fn one_line(message: &str) -> String {
+/// A parser message on one line: its lines trimmed and joined with `; `.
+pub fn one_line(message: &str) -> String {
     message
         .lines()
         .map(str::trim)
@@ -148,23 +152,8 @@ fn one_line(message: &str) -> String {
         .join("; ")
 }
 
-/// Parses and validates a mission from TOML `text`; `file` names it in errors. A mission
-/// with `[water] model = "cast"` needs its cast file: use [`load`] or [`parse_with`].
-pub fn parse(text: &str, file: &str) -> Result<Mission, MissionError> {
-    parse_with(text, file, &|path: &str| {
-        Err(format!(
-            "cannot read the cast {path}: the mission was not loaded from a file"
-        ))
-    })
-}
-
-/// Like [`parse`]; `read_cast` gives the bytes of the CTD cast a `model = "cast"` mission
-/// names (the path as written in the mission), so parsing itself stays pure.
-pub fn parse_with(
-    text: &str,
-    file: &str,
-    read_cast: &dyn Fn(&str) -> Result<Vec<u8>, String>,
-) -> Result<Mission, MissionError> {
+/// Refuses an empty text: a mission needs its tables.
+pub fn refuse_empty(text: &str, file: &str) -> Result<(), MissionError> {
     if text.trim().is_empty() {
         return Err(MissionError::Parse {
             location: Location {
@@ -177,31 +166,21 @@ pub fn parse_with(
                 .to_string(),
         });
     }
-    // Schema 2: the buoyancy budget becomes the `[lander]` numbers (crate::deck::schema2).
-    let expanded = match crate::deck::schema2::expand(text) {
-        Some(Ok(x)) => Some(x),
-        Some(Err(crate::deck::schema2::ExpandError::Field(e))) => {
-            return Err(locate(e, text, file));
-        }
-        Some(Err(crate::deck::schema2::ExpandError::Parse(message, offset))) => {
-            return Err(MissionError::Parse {
-                location: Location {
-                    file: file.to_string(),
-                    line_column: offset.map(|o| line_column(text, o)),
-                },
-                message: one_line(&message),
-            });
-        }
-        None => None,
-    };
-    let source = expanded.as_ref().map_or(text, |x| x.text.as_str());
-    let mission: Mission = toml::from_str(source).map_err(|e| {
+    Ok(())
+}
+
+/// Reads the schema from `source`, the text as the schema sees it (a schema-2 text after its
+/// budget was expanded). `text` is the user's own text and `original_offset` maps a byte offset
+/// of `source` back into it, so an error names the user's line, column and key.
+pub fn decode(
+    source: &str,
+    text: &str,
+    file: &str,
+    original_offset: &dyn Fn(usize) -> usize,
+) -> Result<Mission, MissionError> {
+    toml::from_str(source).map_err(|e| {
         let message = crate::input::echo_line(&one_line(e.message()));
-        let offset = e.span().map(|s| {
-            expanded
-                .as_ref()
-                .map_or(s.start, |x| x.original_offset(s.start))
-        });
+        let offset = e.span().map(|s| original_offset(s.start));
         MissionError::Parse {
             location: Location {
                 file: file.to_string(),
@@ -213,11 +192,26 @@ pub fn parse_with(
                 _ => message,
             },
         }
-    })?;
-    let mut mission = mission;
-    if mission.water.model == super::dive::WaterModel::Cast {
-        crate::ctd::water::fill(&mut mission, text, read_cast)
-            .map_err(|e| locate(e, text, file))?;
+    })
+}
+
+/// Parses and validates a mission that needs nothing beyond its own text: schema 1, water not
+/// from a cast. `file` names it in errors. A schema-2 text (its budget is expanded by the deck)
+/// and a `model = "cast"` mission (its cast is read and processed) go through the loader (`load`),
+/// the layer above, which every command uses.
+pub fn parse(text: &str, file: &str) -> Result<Mission, MissionError> {
+    refuse_empty(text, file)?;
+    let mission = decode(text, text, file, &|o| o)?;
+    if mission.schema == SCHEMA_BUDGET {
+        return Err(MissionError::Parse {
+            location: Location {
+                file: file.to_string(),
+                line_column: None,
+            },
+            message: "schema 2 (a buoyancy budget) is read with its budget expanded: \
+                      use lander::load::parse"
+                .to_string(),
+        });
     }
     validate::mission(&mission).map_err(|e| locate(e, text, file))?;
     Ok(mission)
@@ -259,79 +253,6 @@ impl Source {
             None => EMBEDDED_NAME.to_string(),
         }
     }
-}
-
-/// Reads a mission file's text (I/O is kept here, outside the pure core), refusing folders and
-/// files that are not UTF-8 text.
-pub fn read(path: &std::path::Path) -> Result<Source, MissionError> {
-    let file = path.display().to_string();
-    let read_err = |reason: String| MissionError::Read {
-        file: file.clone(),
-        reason,
-    };
-    if path.is_dir() {
-        return Err(read_err(
-            "is a folder, not a mission file (give a .toml file)".to_string(),
-        ));
-    }
-    let bytes = crate::fsutil::read_limited(path).map_err(read_err)?;
-    let text = String::from_utf8(bytes).map_err(|e| {
-        let offset = e.utf8_error().valid_up_to();
-        MissionError::Parse {
-            location: Location {
-                file: file.clone(),
-                line_column: None,
-            },
-            message: format!(
-                "not UTF-8 text (invalid byte at offset {offset}); a mission file is TOML text"
-            ),
-        }
-    })?;
-    Ok(Source {
-        path: Some(path.to_path_buf()),
-        text,
-    })
-}
-
-/// Reads the CTD cast a `model = "cast"` mission names, relative to `base` (the mission file's
-/// folder; `None` for the embedded default, which has none): the I/O half of [`parse_with`].
-pub fn cast_reader(base: Option<std::path::PathBuf>) -> impl Fn(&str) -> Result<Vec<u8>, String> {
-    move |rel: &str| {
-        let Some(base) = &base else {
-            return Err(format!(
-                "cannot read the cast {rel}: the embedded mission has no folder"
-            ));
-        };
-        let path = base.join(rel);
-        std::fs::read(&path).map_err(|e| match e.kind() {
-            std::io::ErrorKind::NotFound => {
-                format!(
-                    "{}: no such file (relative to the mission file)",
-                    path.display()
-                )
-            }
-            _ => format!("{}: cannot read: {e}", path.display()),
-        })
-    }
-}
-
-/// Loads a mission: the file at `path`, or the embedded default when `None`.
-pub fn load(path: Option<&std::path::Path>) -> Result<(Mission, Source), MissionError> {
-    let source = match path {
-        Some(p) => read(p)?,
-        None => Source {
-            path: None,
-            text: EMBEDDED_DEFAULT.to_string(),
-        },
-    };
-    let base = source
-        .path
-        .as_deref()
-        .and_then(std::path::Path::parent)
-        .map(std::path::Path::to_path_buf);
-    let read_cast = cast_reader(base);
-    let mission = parse_with(&source.text, &source.display_name(), &read_cast)?;
-    Ok((mission, source))
 }
 
 #[cfg(test)]

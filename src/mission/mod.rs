@@ -1,17 +1,21 @@
-//! Mission files: schema, validation with precise errors, the embedded default.
-//!
-//! Pure apart from [`load::read`]/[`load::load`], which read a file's text.
+//! Mission files, the bottom layer: the schema and its plain types (the lander, the water, the
+//! deck's budget, inventory and ship, a cast's summary), validation with precise errors, the
+//! embedded default. Pure and feature-free: the code that computes with these types lives in
+//! the layers above, and reading a mission's files (the loader) in `load`, the assembly layer.
 
+pub mod budget;
 pub mod dive;
 pub mod error;
+pub mod inventory;
 pub mod live;
 pub mod load;
 pub mod save;
 pub mod schema;
+pub mod ship;
 pub mod validate;
 
 pub use error::{FieldError, Location, MissionError};
-pub use load::{embedded, load, parse};
+pub use load::{Source, embedded, parse};
 pub use schema::{Design, Mission};
 
 impl Mission {

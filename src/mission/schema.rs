@@ -6,6 +6,9 @@ use serde::{Deserialize, Serialize};
 /// The schema version this program reads and writes.
 pub const SCHEMA_VERSION: u32 = 1;
 
+/// The schema version with a buoyancy budget (`[[component]]`, `[inventory]`, `[ship]`).
+pub const SCHEMA_BUDGET: u32 = 2;
+
 /// A whole mission: the lander's model, where it goes, what it carries and what is acceptable.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -52,15 +55,15 @@ pub struct Mission {
     #[serde(default, skip_serializing_if = "is_default")]
     pub uncertainty: super::dive::UncertaintySpec,
     /// The buoyancy budget (schema 2, `[[component]]`); empty in schema 1. Loading reduces it
-    /// to the `[lander]` numbers (see [`crate::deck::schema2`]).
+    /// to the `[lander]` numbers (the schema-2 expansion, in the deck layer above).
     #[serde(default, rename = "component", skip_serializing_if = "Vec::is_empty")]
-    pub components: Vec<crate::deck::budget::Component>,
+    pub components: Vec<super::budget::Component>,
     /// What is on deck (schema 2, `[inventory]`): weights, plates, spheres.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub inventory: Option<crate::deck::inventory::Inventory>,
+    pub inventory: Option<super::inventory::Inventory>,
     /// The ship (schema 2, `[ship]`): the crane's safe working load.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub ship: Option<crate::deck::schema2::Ship>,
+    pub ship: Option<super::ship::Ship>,
     /// Settings of the live tracker (optional; see [`super::live`]).
     #[serde(default, skip_serializing_if = "is_default")]
     pub live: super::live::LiveSpec,
@@ -74,7 +77,8 @@ pub struct Mission {
 pub struct CalibrationRecord {
     /// The dive log fitted (its name as given, relative paths as the mission names them).
     pub log: String,
-    /// What was fitted: `drag`, `weight-trim`, `drag+weight-trim` or `drag+added-mass`.
+    /// What was fitted: `drag`, `weight-trim`, `drag+weight-trim` or `drag+added-mass` (a
+    /// [`FitKind`]'s name).
     pub fit: String,
     /// The mission calibrated (file path or `<embedded default>`) and its name.
     pub base_mission: String,
@@ -95,6 +99,49 @@ pub struct CalibrationRecord {
     pub rms_before_m: f64,
     /// RMS depth error at the log's fixes with the calibrated values as written, m.
     pub rms_after_m: f64,
+}
+
+/// What a calibration fits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum FitKind {
+    /// Only the drag scale (`drag.scale`).
+    #[default]
+    Drag,
+    /// Only the net-weight trim (`lander.weight_trim_kg`).
+    WeightTrim,
+    /// The drag scale and the weight trim: needs dives at two or more net weights.
+    DragWeightTrim,
+    /// The drag scale and the added mass (`lander.added_mass_kg`).
+    DragAddedMass,
+}
+
+impl FitKind {
+    /// The name used on the command line and in files.
+    pub fn name(self) -> &'static str {
+        match self {
+            FitKind::Drag => "drag",
+            FitKind::WeightTrim => "weight-trim",
+            FitKind::DragWeightTrim => "drag+weight-trim",
+            FitKind::DragAddedMass => "drag+added-mass",
+        }
+    }
+}
+
+impl std::str::FromStr for FitKind {
+    type Err = String;
+
+    /// Parses `drag`, `weight-trim`, `drag+weight-trim` or `drag+added-mass`.
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "drag" => Ok(FitKind::Drag),
+            "weight-trim" => Ok(FitKind::WeightTrim),
+            "drag+weight-trim" => Ok(FitKind::DragWeightTrim),
+            "drag+added-mass" => Ok(FitKind::DragAddedMass),
+            other => Err(format!(
+                "`{other}`: allowed fits are drag, weight-trim, drag+weight-trim and drag+added-mass"
+            )),
+        }
+    }
 }
 
 /// Whether a value equals its type's default (an optional table left out).

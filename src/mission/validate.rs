@@ -235,15 +235,14 @@ fn ordered(key_lo: &str, lo: f64, key_hi: &str, hi: f64) -> Result<(), FieldErro
 
 /// Checks every value of a parsed mission; the first problem found is returned.
 pub fn mission(m: &Mission) -> Result<(), FieldError> {
-    if m.schema != super::schema::SCHEMA_VERSION && m.schema != crate::deck::schema2::SCHEMA_BUDGET
-    {
+    if m.schema != super::schema::SCHEMA_VERSION && m.schema != super::schema::SCHEMA_BUDGET {
         return Err(err(
             "schema",
             m.schema,
             format!(
                 "this program reads schema {} and {} (with a buoyancy budget)",
                 super::schema::SCHEMA_VERSION,
-                crate::deck::schema2::SCHEMA_BUDGET
+                super::schema::SCHEMA_BUDGET
             ),
         ));
     }
@@ -445,12 +444,60 @@ pub fn mission(m: &Mission) -> Result<(), FieldError> {
     }
     super::live::validate(&m.live)?;
     super::dive::validate(m)?;
-    crate::deck::validate(m)
+    deck_tables(m)
+}
+
+/// Checks a mission's deck tables: schema 1 has none; in schema 2 the budget, the inventory's
+/// values, the ship and the depth-rating safety factor. Whether the inventory builds a design
+/// in the search space takes the deck's enumeration, so the loader checks that on top.
+pub fn deck_tables(m: &Mission) -> Result<(), FieldError> {
+    let deck = !m.components.is_empty() || m.inventory.is_some() || m.ship.is_some();
+    if m.schema != super::schema::SCHEMA_BUDGET {
+        if deck {
+            let key = if !m.components.is_empty() {
+                "component"
+            } else if m.inventory.is_some() {
+                "inventory"
+            } else {
+                "ship"
+            };
+            return Err(err(
+                key,
+                "(given)",
+                "needs schema = 2 (a buoyancy budget); `lander migrate` rewrites a schema-1 file",
+            ));
+        }
+        if let Some(f) = m.limits.depth_rating_safety_factor {
+            return Err(err(
+                "limits.depth_rating_safety_factor",
+                f,
+                "needs schema = 2 (component depth ratings)",
+            ));
+        }
+        return Ok(());
+    }
+    super::budget::check(&m.components)?;
+    if let Some(f) = m.limits.depth_rating_safety_factor {
+        range(
+            "limits.depth_rating_safety_factor",
+            f,
+            Some((1.0, false)),
+            Some((10.0, false)),
+            "",
+        )?;
+    }
+    if let Some(ship) = &m.ship {
+        super::ship::check(ship)?;
+    }
+    if let Some(inv) = &m.inventory {
+        inv.check()?;
+    }
+    Ok(())
 }
 
 /// Checks the `[calibration]` provenance table.
 pub fn calibration(c: &super::schema::CalibrationRecord) -> Result<(), FieldError> {
-    if c.fit.parse::<crate::calibrate::FitKind>().is_err() {
+    if c.fit.parse::<super::schema::FitKind>().is_err() {
         return Err(err(
             "calibration.fit",
             format!("\"{}\"", c.fit),

@@ -2,7 +2,7 @@
 //! Pareto picker and the design map's Pareto marks hold buildable designs, and ←→ on ballast
 //! or plate step through the values the deck can build.
 
-use super::state::{App, Field, Message};
+use super::state::{App, Field, Message, StationEntry};
 use crate::deck::{self, budget, inventory, pareto};
 use crate::mission::validate;
 use crate::physics::Model;
@@ -160,7 +160,7 @@ mod tests {
     use crate::tui::app::{Action, Options, Step};
 
     fn app() -> App {
-        let m = crate::mission::parse(deck::EMBEDDED_DECK, "deck").unwrap();
+        let m = crate::load::parse(deck::EMBEDDED_DECK, "deck").unwrap();
         let source = crate::mission::load::Source {
             path: None,
             text: deck::EMBEDDED_DECK.to_string(),
@@ -198,17 +198,6 @@ mod tests {
             );
         }
     }
-}
-
-/// One station of the cruise as the planner holds it.
-#[derive(Debug, Clone, PartialEq)]
-pub struct StationEntry {
-    /// Station name.
-    pub name: String,
-    /// Depth, m.
-    pub depth_m: f64,
-    /// The design the cruise plan chose for it (`None`: the deck cannot load it).
-    pub design: Option<crate::mission::Design>,
 }
 
 impl App {
@@ -305,7 +294,7 @@ mod station_tests {
 
     #[test]
     fn o_opens_the_list_and_enter_loads_a_station() {
-        let m = crate::mission::parse(deck::EMBEDDED_DECK, "deck").unwrap();
+        let m = crate::load::parse(deck::EMBEDDED_DECK, "deck").unwrap();
         let text = "name,latitude,longitude,depth_m\nA,16.9,134.8,5133\nB,17.0,134.9,3200\n";
         let list = crate::deck::stations::parse(text, "s.csv").unwrap();
         let options = crate::deck::cruise::Options {

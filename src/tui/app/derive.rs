@@ -3,12 +3,13 @@
 //! the Pareto set and the map's resolution.
 
 use super::state::{
-    App, BodyView, Coefficients, MapQuantity, ModelChoice, ParetoSet, Screen, Series, trim_number,
+    App, BodyView, Coefficients, Derived, DesignMap, MapQuantity, ModelChoice, ParetoSet, Screen,
+    trim_number,
 };
 use crate::divelog::DiveLog;
 use crate::mission::{Design, Mission};
 use crate::optimize::ParetoPoint;
-use crate::physics::{self, Assessment, Descent};
+use crate::physics;
 
 /// Points wanted in the descent series (the sample interval is chosen to give about this many).
 pub const SERIES_POINTS: f64 = 300.0;
@@ -18,24 +19,6 @@ pub const SERIES_POINTS: f64 = 300.0;
 pub const KEYSTROKE_SAMPLES: usize = 500;
 /// Seed of every Monte Carlo the planner runs (as `lander report`'s default).
 pub const MONTE_CARLO_SEED: u64 = 1;
-
-/// The design map as shown: the sweep over ballast (columns) × plate area (rows) at the current
-/// sphere count, depth and model, the shading bands, and where the current design and the
-/// Pareto set's designs with that sphere count fall.
-#[derive(Debug, Clone, PartialEq)]
-pub struct DesignMap {
-    /// The sweep: x = ballast, kg; y = plate area, m² (row 0 the smallest).
-    pub sweep: crate::sweep::Sweep,
-    /// What is shaded.
-    pub quantity: MapQuantity,
-    /// Band edges in the quantity's unit, increasing: band `k` is `edges[k]..edges[k+1]`,
-    /// over the values of the cells that pass every check.
-    pub edges: [f64; 5],
-    /// The current design's cell (column, row), if it lies on the map.
-    pub mark: Option<(usize, usize)>,
-    /// Cells of the Pareto set's designs with the current sphere count.
-    pub pareto_cells: Vec<(usize, usize)>,
-}
 
 impl DesignMap {
     /// Sweeps `mission` (its design's sphere count, the site depth) over its search space's
@@ -120,64 +103,6 @@ impl DesignMap {
     pub fn band(&self, value: f64) -> usize {
         (1..4).filter(|&k| value >= self.edges[k]).count()
     }
-}
-
-/// Everything the screen shows, derived from the mission in [`App::recompute`].
-#[derive(Debug, Clone, PartialEq)]
-pub struct Derived {
-    /// The steady assessment with the three checks (Eq. 11, 12, 14-16).
-    pub assessment: Assessment,
-    /// The simulated descent from rest (Eq. 3).
-    pub descent: Descent,
-    /// The sample interval used for the series, s.
-    pub sample_interval_s: f64,
-    /// Model depth against time: (t min, −depth m), depth plotted downward.
-    pub depth_series: Vec<(f64, f64)>,
-    /// Model velocity against time: (t min, v m/s).
-    pub velocity_series: Vec<(f64, f64)>,
-    /// Dive-log fixes: (t min, −depth m).
-    pub log_depth: Vec<(f64, f64)>,
-    /// Dive-log mean velocity between consecutive fixes: (t min at the midpoint, v m/s).
-    pub log_velocity: Vec<(f64, f64)>,
-    /// Per dive log, the model's RMS depth error at its fixes, m, for the design and depth the
-    /// mission was loaded with (the dive the log recorded), with the model in use.
-    pub log_rms_m: Vec<f64>,
-    /// Whether the model in use misses a dive log's landing by more than 10 %, with the
-    /// calibrated figure ([`crate::calibrate::miss`]); like `log_rms_m` it changes only with
-    /// the model, so it is computed at load and on `m`, never per keystroke.
-    pub log_miss: Option<crate::calibrate::miss::LogMiss>,
-    /// The model in use, as the title names it (`paper`, `calibrated (drag ×0.45)`).
-    pub model_label: String,
-    /// The coefficients everything here was computed with.
-    pub coefficients: Coefficients,
-    /// The design map when it is shown (or why it cannot be made).
-    pub map: Option<Result<DesignMap, String>>,
-    /// The whole dive: ascent, surfacing (with the mission's planned bottom time), drift.
-    pub plan: crate::plan::DivePlan,
-    /// The Monte Carlo over the mission's declared uncertainties ([`KEYSTROKE_SAMPLES`]
-    /// samples); `None` when the mission declares none.
-    pub monte_carlo: Option<Result<crate::montecarlo::MonteCarlo, String>>,
-    /// The Monte Carlo's arrival-time band around the descent curve: (t min, −depth m) of the
-    /// 5th and of the 95th percentile at each band depth.
-    pub band: (Series, Series),
-    /// Time axis end, min (covers the model and the logs).
-    pub t_max_min: f64,
-    /// Velocity axis end, m/s.
-    pub v_max_m_s: f64,
-    /// Per field (in [`Field::ALL`] order), a short flag when the value lies outside the
-    /// search space (`search`) or the plate-factor fit (`fit`).
-    pub flags: [Option<&'static str>; 4],
-    /// The flags in full, one sentence each.
-    pub notes: Vec<String>,
-    /// Whether the design or depth differs from what was last saved or loaded.
-    pub modified: bool,
-    /// Whether the Pareto set was computed for another depth than the site's now, or with the
-    /// other model.
-    pub pareto_stale: bool,
-    /// The Pareto set's points as (descent time h, subsidence mm).
-    pub front: Vec<(f64, f64)>,
-    /// The current design as (descent time h, subsidence mm), if it sinks.
-    pub current_point: Option<(f64, f64)>,
 }
 
 impl App {

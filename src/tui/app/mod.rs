@@ -1,9 +1,10 @@
 //! The planner's state and everything that changes it, one question per file:
 //!
 //! - [`state`]: what the screen holds — the mission being edited, the focus, the mode, the
-//!   message, the terminal's size as the view measured it ([`Screen`]).
+//!   message, the terminal's size as the view measured it ([`Screen`]), and the figures shown
+//!   ([`Derived`], the design map), as plain types.
 //! - [`derive`]: what follows from the design — [`App::recompute`], the one place every figure
-//!   shown is computed ([`Derived`], the design map).
+//!   shown is computed.
 //! - [`update`]: what a key does — [`Action`] and [`App::update`], the model switch, typed
 //!   values, the Pareto pick.
 //! - [`write`]: what is written — saving into the mission file and the pre-dive sheet;
@@ -20,10 +21,10 @@ pub mod state;
 pub mod update;
 pub mod write;
 
-pub use derive::{Derived, DesignMap, KEYSTROKE_SAMPLES, MONTE_CARLO_SEED, SERIES_POINTS};
+pub use derive::{KEYSTROKE_SAMPLES, MONTE_CARLO_SEED, SERIES_POINTS};
 pub use state::{
-    App, BodyView, ChartMode, Coefficients, Field, MapQuantity, Message, Mode, ModelChoice,
-    Options, Pane, ParetoSet, Screen, Series, Step, trim_number,
+    App, BodyView, ChartMode, Coefficients, Derived, DesignMap, Field, MapQuantity, Message, Mode,
+    ModelChoice, Options, Pane, ParetoSet, Screen, Series, Step, trim_number,
 };
 pub use update::Action;
 pub use write::SHEET_SAMPLES;

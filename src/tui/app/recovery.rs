@@ -91,7 +91,7 @@ impl App {
         if !path.is_file() {
             return;
         }
-        match crate::mission::load(Some(&path)) {
+        match crate::load::mission(Some(&path)) {
             Ok((kept, _)) => {
                 if (kept.design, kept.site.depth_m)
                     == (self.mission.design, self.mission.site.depth_m)

@@ -3,13 +3,13 @@
 use crossterm::event::{Event, KeyCode, KeyEvent, KeyEventKind};
 
 use super::*;
-use crate::mission::load;
+use crate::load;
 use crate::optimize::ParetoPoint;
 use crate::physics;
 
 fn app() -> App {
-    let (m, s) = load::load(None).expect("embedded default");
-    let logs = crate::divelog::load_for_mission(&m, &s).map_err(|e| e.to_string());
+    let (m, s) = load::mission(None).expect("embedded default");
+    let logs = load::dive_logs(&m, &s).map_err(|e| e.to_string());
     App::new(m, s, logs, Options::default())
 }
 

@@ -241,7 +241,7 @@ pub fn fit_rows(
         }
         let indent = text.len() - text.trim_start().len();
         let text = text.trim_start();
-        for (i, w) in super::log::wrap_words(text, usize::from(width).saturating_sub(2 + indent))
+        for (i, w) in super::wrap_words(text, usize::from(width).saturating_sub(2 + indent))
             .into_iter()
             .enumerate()
         {
