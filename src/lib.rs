@@ -1,6 +1,10 @@
 //! lander: plan the free-fall descent of a deep-sea benthic lander.
 //!
-//! The core ([`mission`], [`physics`]) is pure; [`cli`] reads files, calls it and presents.
+//! Layers, each using only those below it (`docs/src/architecture.md`, kept by
+//! `tests/layers.rs`): the faces ([`cli`], [`tui`], [`report`]) over the assembly ([`load`],
+//! the live feed's sources) over the work ([`optimize`], [`calibrate`], [`deck`], …) over the
+//! ship's data ([`ctd`]) over [`physics`] over plain data ([`mission`]). The core is pure;
+//! the faces read files through [`load`], call it and present.
 
 pub mod calibrate;
 pub mod cli;

@@ -1,6 +1,7 @@
 //! The buoyancy budget: the lander as a list of components, each with its weight in air and in
 //! water (and the water density it was weighed in), its depth rating and whether it is dropped
-//! with the weight stack at release. Pure: no I/O.
+//! with the weight stack at release. The components and their check are plain data in
+//! [`crate::mission::budget`] (re-exported here); this module computes with them. Pure: no I/O.
 //!
 //! **Physics.** A part of mass `m` (kg, its weight in air) displacing a volume `V` (m³) weighs
 //! `w(ρ) = m − ρ·V` in water of density ρ (Archimedes). Weighed at `ρ_meas` it shows `w_meas`,

@@ -148,28 +148,7 @@ pub fn check(components: &[Component]) -> Result<Budget, FieldError> {
         if c.name.trim().is_empty() {
             return Err(err(&key(i, "name"), "\"\"", "must name the part"));
         }
-        let count = match (c.role, c.count) {
-            (Role::Fixed, None) => 1,
-            (Role::Fixed, Some(n)) if (1..=MAX_COUNT).contains(&n) => n as u32,
-            (Role::Fixed, Some(n)) => {
-                return Err(err(
-                    &key(i, "count"),
-                    n,
-                    format!("must be a whole number from 1 to {MAX_COUNT}"),
-                ));
-            }
-            (role, Some(n)) => {
-                return Err(err(
-                    &key(i, "count"),
-                    n,
-                    format!(
-                        "must not be given for a {} (the design sets how many)",
-                        role.name()
-                    ),
-                ));
-            }
-            (_, None) => 1,
-        };
+        let count = count_of(i, c)?;
         let rating = need(
             i,
             "depth_rating_m",
@@ -184,120 +163,11 @@ pub fn check(components: &[Component]) -> Result<Budget, FieldError> {
             "m",
         )?;
         let part = if c.role == Role::Ballast {
-            for (field, v) in [
-                ("weight_in_air_kg", c.weight_in_air_kg),
-                ("weight_in_water_kg", c.weight_in_water_kg),
-                ("displaced_volume_m3", c.displaced_volume_m3),
-            ] {
-                if let Some(v) = v {
-                    return Err(err(
-                        &key(i, field),
-                        fmt_value(v),
-                        "must not be given for the ballast: give its material's density_kg_m3 \
-                         (the design sets its mass)",
-                    ));
-                }
-            }
-            let rho_b = need(
-                i,
-                "density_kg_m3",
-                c.density_kg_m3,
-                "the weight-stack material's density, kg/m³",
-            )?;
-            range(
-                &key(i, "density_kg_m3"),
-                rho_b,
-                Some((1100.0, true)),
-                Some((25_000.0, false)),
-                "kg/m³",
-            )?;
+            let (part, rho_b) = ballast_part(i, c, rating)?;
             ballast_density_kg_m3 = rho_b;
-            // Per kg of stack: volume 1/ρ_b; the weight in water is taken at the measured
-            // density 1000 only for display, the model uses ρ_b itself.
-            Part {
-                name: c.name.clone(),
-                role: Role::Ballast,
-                count: 1,
-                weight_in_air_kg: 1.0,
-                weight_in_water_kg: 1.0 - 1000.0 / rho_b,
-                measured_in_density_kg_m3: 1000.0,
-                displaced_volume_m3: 1.0 / rho_b,
-                depth_rating_m: rating,
-                dropped: true,
-            }
+            part
         } else {
-            if let Some(v) = c.density_kg_m3 {
-                return Err(err(
-                    &key(i, "density_kg_m3"),
-                    fmt_value(v),
-                    "is for the ballast only: give weight_in_air_kg and weight_in_water_kg",
-                ));
-            }
-            let air = need(
-                i,
-                "weight_in_air_kg",
-                c.weight_in_air_kg,
-                "the weight in air of one piece, kg",
-            )?;
-            range(
-                &key(i, "weight_in_air_kg"),
-                air,
-                Some((0.0, true)),
-                Some((MAX_COMPONENT_KG, false)),
-                "kg",
-            )?;
-            let water = need(
-                i,
-                "weight_in_water_kg",
-                c.weight_in_water_kg,
-                "the weight in water of one piece, kg (negative for buoyant parts)",
-            )?;
-            range(
-                &key(i, "weight_in_water_kg"),
-                water,
-                Some((-MAX_COMPONENT_KG, false)),
-                Some((air, false)),
-                "kg (at most the weight in air)",
-            )?;
-            let rho = need(
-                i,
-                "measured_in_density_kg_m3",
-                c.measured_in_density_kg_m3,
-                "the density of the water the weight in water was measured in, kg/m³ \
-                 (1000 fresh, about 1025 sea water)",
-            )?;
-            density(&key(i, "measured_in_density_kg_m3"), rho)?;
-            let volume = match c.displaced_volume_m3 {
-                Some(v) => {
-                    range(
-                        &key(i, "displaced_volume_m3"),
-                        v,
-                        Some((0.0, false)),
-                        Some((100.0, false)),
-                        "m³",
-                    )?;
-                    v
-                }
-                None => (air - water) / rho,
-            };
-            if c.dropped && c.role == Role::Sphere {
-                return Err(err(
-                    &key(i, "dropped"),
-                    "true",
-                    "a sphere is never dropped at release",
-                ));
-            }
-            Part {
-                name: c.name.clone(),
-                role: c.role,
-                count,
-                weight_in_air_kg: air,
-                weight_in_water_kg: water,
-                measured_in_density_kg_m3: rho,
-                displaced_volume_m3: volume,
-                depth_rating_m: rating,
-                dropped: c.dropped,
-            }
+            weighed_part(i, c, count, rating)?
         };
         let slot = match c.role {
             Role::Sphere => Some(&mut sphere),
@@ -320,27 +190,190 @@ pub fn check(components: &[Component]) -> Result<Budget, FieldError> {
         }
         parts.push(part);
     }
-    if !parts.iter().any(|p| p.role == Role::Fixed) {
-        return Err(err(
-            "component",
-            format!("{} entries", parts.len()),
-            "must list the frame: at least one component with role = \"fixed\"",
-        ));
-    }
-    let sphere = sphere.ok_or_else(|| {
-        err(
-            "component",
-            format!("{} entries", parts.len()),
-            "must list the flotation sphere: one component with role = \"sphere\"",
-        )
-    })?;
-    let ballast = ballast.ok_or_else(|| {
-        err("component", format!("{} entries", parts.len()), "must list the weight stack's material: one component with role = \"ballast\" and density_kg_m3")
-    })?;
+    let (sphere, ballast) = every_role(&parts, sphere, ballast)?;
     Ok(Budget {
         parts,
         sphere,
         ballast,
         ballast_density_kg_m3,
     })
+}
+
+/// The pieces of component `i`: `count` of a fixed part (default 1), 1 for the sphere and the
+/// ballast (the design says how many), which must not give one.
+fn count_of(i: usize, c: &Component) -> Result<u32, FieldError> {
+    match (c.role, c.count) {
+        (Role::Fixed, None) => Ok(1),
+        (Role::Fixed, Some(n)) if (1..=MAX_COUNT).contains(&n) => Ok(n as u32),
+        (Role::Fixed, Some(n)) => Err(err(
+            &key(i, "count"),
+            n,
+            format!("must be a whole number from 1 to {MAX_COUNT}"),
+        )),
+        (role, Some(n)) => Err(err(
+            &key(i, "count"),
+            n,
+            format!(
+                "must not be given for a {} (the design sets how many)",
+                role.name()
+            ),
+        )),
+        (_, None) => Ok(1),
+    }
+}
+
+/// The ballast entry `i` resolved per kg of stack, with its material density in kg/m³: only
+/// the density is given (the design sets the mass).
+fn ballast_part(i: usize, c: &Component, rating: f64) -> Result<(Part, f64), FieldError> {
+    for (field, v) in [
+        ("weight_in_air_kg", c.weight_in_air_kg),
+        ("weight_in_water_kg", c.weight_in_water_kg),
+        ("displaced_volume_m3", c.displaced_volume_m3),
+    ] {
+        if let Some(v) = v {
+            return Err(err(
+                &key(i, field),
+                fmt_value(v),
+                "must not be given for the ballast: give its material's density_kg_m3 \
+                 (the design sets its mass)",
+            ));
+        }
+    }
+    let rho_b = need(
+        i,
+        "density_kg_m3",
+        c.density_kg_m3,
+        "the weight-stack material's density, kg/m³",
+    )?;
+    range(
+        &key(i, "density_kg_m3"),
+        rho_b,
+        Some((1100.0, true)),
+        Some((25_000.0, false)),
+        "kg/m³",
+    )?;
+    // Per kg of stack: volume 1/ρ_b; the weight in water is taken at the measured
+    // density 1000 only for display, the model uses ρ_b itself.
+    let part = Part {
+        name: c.name.clone(),
+        role: Role::Ballast,
+        count: 1,
+        weight_in_air_kg: 1.0,
+        weight_in_water_kg: 1.0 - 1000.0 / rho_b,
+        measured_in_density_kg_m3: 1000.0,
+        displaced_volume_m3: 1.0 / rho_b,
+        depth_rating_m: rating,
+        dropped: true,
+    };
+    Ok((part, rho_b))
+}
+
+/// A fixed part or the sphere, entry `i`: weighed in air and in water (at a stated density),
+/// its displaced volume given or `(air − water)/density`.
+fn weighed_part(i: usize, c: &Component, count: u32, rating: f64) -> Result<Part, FieldError> {
+    if let Some(v) = c.density_kg_m3 {
+        return Err(err(
+            &key(i, "density_kg_m3"),
+            fmt_value(v),
+            "is for the ballast only: give weight_in_air_kg and weight_in_water_kg",
+        ));
+    }
+    let air = need(
+        i,
+        "weight_in_air_kg",
+        c.weight_in_air_kg,
+        "the weight in air of one piece, kg",
+    )?;
+    range(
+        &key(i, "weight_in_air_kg"),
+        air,
+        Some((0.0, true)),
+        Some((MAX_COMPONENT_KG, false)),
+        "kg",
+    )?;
+    let water = need(
+        i,
+        "weight_in_water_kg",
+        c.weight_in_water_kg,
+        "the weight in water of one piece, kg (negative for buoyant parts)",
+    )?;
+    range(
+        &key(i, "weight_in_water_kg"),
+        water,
+        Some((-MAX_COMPONENT_KG, false)),
+        Some((air, false)),
+        "kg (at most the weight in air)",
+    )?;
+    let rho = need(
+        i,
+        "measured_in_density_kg_m3",
+        c.measured_in_density_kg_m3,
+        "the density of the water the weight in water was measured in, kg/m³ \
+         (1000 fresh, about 1025 sea water)",
+    )?;
+    density(&key(i, "measured_in_density_kg_m3"), rho)?;
+    let volume = match c.displaced_volume_m3 {
+        Some(v) => {
+            range(
+                &key(i, "displaced_volume_m3"),
+                v,
+                Some((0.0, false)),
+                Some((100.0, false)),
+                "m³",
+            )?;
+            v
+        }
+        None => (air - water) / rho,
+    };
+    if c.dropped && c.role == Role::Sphere {
+        return Err(err(
+            &key(i, "dropped"),
+            "true",
+            "a sphere is never dropped at release",
+        ));
+    }
+    Ok(Part {
+        name: c.name.clone(),
+        role: c.role,
+        count,
+        weight_in_air_kg: air,
+        weight_in_water_kg: water,
+        measured_in_density_kg_m3: rho,
+        displaced_volume_m3: volume,
+        depth_rating_m: rating,
+        dropped: c.dropped,
+    })
+}
+
+/// The indices of the sphere and the ballast, once every role is present: at least one fixed
+/// part (the frame), the sphere and the ballast.
+fn every_role(
+    parts: &[Part],
+    sphere: Option<usize>,
+    ballast: Option<usize>,
+) -> Result<(usize, usize), FieldError> {
+    let entries = || format!("{} entries", parts.len());
+    if !parts.iter().any(|p| p.role == Role::Fixed) {
+        return Err(err(
+            "component",
+            entries(),
+            "must list the frame: at least one component with role = \"fixed\"",
+        ));
+    }
+    let sphere = sphere.ok_or_else(|| {
+        err(
+            "component",
+            entries(),
+            "must list the flotation sphere: one component with role = \"sphere\"",
+        )
+    })?;
+    let ballast = ballast.ok_or_else(|| {
+        err(
+            "component",
+            entries(),
+            "must list the weight stack's material: one component with role = \"ballast\" \
+             and density_kg_m3",
+        )
+    })?;
+    Ok((sphere, ballast))
 }

@@ -249,10 +249,28 @@ pub fn mission(m: &Mission) -> Result<(), FieldError> {
     if m.name.trim().is_empty() {
         return Err(err("name", "\"\"", "must not be empty"));
     }
+    lander(m)?;
+    drag(m)?;
+    subsidence_and_environment(m)?;
+    site_design_and_limits(m)?;
+    search(m)?;
+    simulation(m)?;
+    if let Some(c) = &m.calibration {
+        calibration(c)?;
+    }
+    super::live::validate(&m.live)?;
+    super::dive::validate(m)?;
+    deck_tables(m)
+}
+
+/// Checks that `v` is finite and lies in the closed interval `[lo, hi]`.
+fn within(key: &str, v: f64, (lo, hi): (f64, f64), unit: &str) -> Result<(), FieldError> {
+    range(key, v, Some((lo, false)), Some((hi, false)), unit)
+}
+
+/// Checks `[lander]`: masses, buoyancies, the ballast density, the added mass, the trim.
+fn lander(m: &Mission) -> Result<(), FieldError> {
     let l = &m.lander;
-    let within = |key: &str, v: f64, (lo, hi): (f64, f64), unit: &str| {
-        range(key, v, Some((lo, false)), Some((hi, false)), unit)
-    };
     within("lander.frame_mass_kg", l.frame_mass_kg, FRAME_MASS_KG, "kg")?;
     within(
         "lander.frame_net_buoyancy_kg",
@@ -281,7 +299,11 @@ pub fn mission(m: &Mission) -> Result<(), FieldError> {
         Some((trim, false)),
         "kg",
     )?;
+    Ok(())
+}
 
+/// Checks `[drag]`: the coefficients, the plate factor and its fit range, the scale.
+fn drag(m: &Mission) -> Result<(), FieldError> {
     let d = &m.drag;
     within(
         "drag.lander_quadratic_n_s2_m2",
@@ -324,7 +346,11 @@ pub fn mission(m: &Mission) -> Result<(), FieldError> {
         d.plate_fit_max_m2,
     )?;
     within("drag.scale", d.scale, DRAG_SCALE, "")?;
+    Ok(())
+}
 
+/// Checks `[subsidence]` and `[environment]`.
+fn subsidence_and_environment(m: &Mission) -> Result<(), FieldError> {
     within(
         "subsidence.slope_mm_per_m_s",
         m.subsidence.slope_mm_per_m_s,
@@ -350,7 +376,11 @@ pub fn mission(m: &Mission) -> Result<(), FieldError> {
         WATER_DENSITY_KG_M3,
         "kg/m³ (fresh water to brine)",
     )?;
+    Ok(())
+}
 
+/// Checks the site depth, the design against the mission and `[limits]`.
+fn site_design_and_limits(m: &Mission) -> Result<(), FieldError> {
     depth("site.depth_m", m.site.depth_m)?;
     design_in_mission("design.", m, &m.design)?;
     within(
@@ -366,7 +396,12 @@ pub fn mission(m: &Mission) -> Result<(), FieldError> {
         Some((SUBSIDENCE_MM.1, false)),
         "mm",
     )?;
+    Ok(())
+}
 
+/// Checks `[search]`: ordered bounds, the optimiser's settings, a positive plate factor over
+/// the plate range.
+fn search(m: &Mission) -> Result<(), FieldError> {
     let s = &m.search;
     spheres("search.spheres_min", s.spheres_min)?;
     spheres("search.spheres_max", s.spheres_max)?;
@@ -409,7 +444,11 @@ pub fn mission(m: &Mission) -> Result<(), FieldError> {
             ));
         }
     }
+    Ok(())
+}
 
+/// Checks `[simulation]`, including the most steps the reference integrator could take.
+fn simulation(m: &Mission) -> Result<(), FieldError> {
     let sim = &m.simulation;
     within(
         "simulation.reference_step_s",
@@ -439,12 +478,7 @@ pub fn mission(m: &Mission) -> Result<(), FieldError> {
             ),
         ));
     }
-    if let Some(c) = &m.calibration {
-        calibration(c)?;
-    }
-    super::live::validate(&m.live)?;
-    super::dive::validate(m)?;
-    deck_tables(m)
+    Ok(())
 }
 
 /// Checks a mission's deck tables: schema 1 has none; in schema 2 the budget, the inventory's
