@@ -169,3 +169,45 @@ pub fn dive_logs(mission: &Mission, source: &Source) -> Result<Vec<DiveLog>, Log
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_loader_expands_schema_2_and_checks_what_the_deck_builds() {
+        let m = parse(crate::deck::EMBEDDED_DECK, "deck.toml").expect("the shipped deck loads");
+        assert_eq!(m.schema, crate::mission::schema::SCHEMA_BUDGET);
+        assert!(!m.components.is_empty() && m.inventory.is_some());
+        // The budget's numbers reach the schema: the same as schema 1 would write them.
+        assert!(m.lander.frame_mass_kg > 0.0 && m.lander.sphere_buoyancy_kg > 0.0);
+        // An inventory that cannot build any design in the search space is refused on loading
+        // (the deck's enumeration), though each of its values is in range.
+        let unbuildable = crate::deck::EMBEDDED_DECK
+            .replacen("spheres_min = 4", "spheres_min = 7", 1)
+            .replacen("spheres_max = 6", "spheres_max = 8", 1);
+        assert_ne!(unbuildable, crate::deck::EMBEDDED_DECK);
+        let m = crate::mission::parse(
+            &schema2::expand(&unbuildable)
+                .expect("schema 2")
+                .expect("expands")
+                .text,
+            "deck.toml",
+        );
+        assert!(m.is_err(), "mission::parse leaves schema 2 to the loader");
+        let e = parse(&unbuildable, "deck.toml").expect_err("7 spheres wanted, 6 on deck");
+        assert!(e.to_string().contains("inventory"), "{e}");
+        assert!(e.to_string().contains("search.spheres_min"), "{e}");
+    }
+
+    #[test]
+    fn a_cast_mission_without_a_folder_names_its_cast() {
+        let text = EMBEDDED_DEFAULT.replace(
+            "[site]",
+            "[water]\nmodel = \"cast\"\ncast = \"c.cnv\"\nlatitude_deg = 10.0\n\n[site]",
+        );
+        let e = parse(&text, "m.toml").expect_err("no folder to read the cast from");
+        assert!(e.to_string().contains("water.cast"), "{e}");
+        assert!(e.to_string().contains("c.cnv"), "{e}");
+    }
+}

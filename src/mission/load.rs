@@ -201,8 +201,13 @@ pub fn decode(
 /// the layer above, which every command uses.
 pub fn parse(text: &str, file: &str) -> Result<Mission, MissionError> {
     refuse_empty(text, file)?;
-    let mission = decode(text, text, file, &|o| o)?;
-    if mission.schema == SCHEMA_BUDGET {
+    /// The one key read before the schema: which schema the text declares.
+    #[derive(serde::Deserialize)]
+    struct Declared {
+        schema: Option<i64>,
+    }
+    let declared = toml::from_str::<Declared>(text).ok().and_then(|d| d.schema);
+    if declared == Some(i64::from(SCHEMA_BUDGET)) {
         return Err(MissionError::Parse {
             location: Location {
                 file: file.to_string(),
@@ -213,6 +218,7 @@ pub fn parse(text: &str, file: &str) -> Result<Mission, MissionError> {
                 .to_string(),
         });
     }
+    let mission = decode(text, text, file, &|o| o)?;
     validate::mission(&mission).map_err(|e| locate(e, text, file))?;
     Ok(mission)
 }
@@ -258,6 +264,15 @@ impl Source {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_schema_2_text_is_left_to_the_loader() {
+        let text = EMBEDDED_DEFAULT.replacen("schema = 1", "schema = 2", 1);
+        let e = parse(&text, "deck.toml").expect_err("schema 2 needs the expansion");
+        assert!(e.to_string().contains("lander::load::parse"), "{e}");
+        let e = parse("schema = 1\nname = \"x\"\n", "m.toml").expect_err("no tables");
+        assert!(e.to_string().contains("missing field"), "{e}");
+    }
 
     #[test]
     fn embedded_default_is_valid_and_is_the_sea_trial() {
