@@ -46,9 +46,10 @@ const LAYERS: &[(&str, &[&str])] = &[
 
 /// Folders whose files still refer to each other in a circle, to be broken: every other folder
 /// (and the top level) must have none, and each folder listed must still have one (so the list
-/// only shrinks). `mission`: `validate` holds both the range helpers every table's check uses
-/// and the whole-mission check that calls them; `physics`: `dive`, `assess`, `descent` and
-/// `model` share helpers both ways; `tui`: `app` and `keys` (the key bindings name actions).
+/// only shrinks). `mission`: `schema` holds the tables `dive` defines while `dive`'s checks take
+/// the whole `Mission`, and `validate` calls the checks of `dive` and `live`, which use its
+/// limits; `physics`: `dive`, `assess`, `descent` and `model` share helpers both ways; `tui`:
+/// `app` and `keys` (the key bindings name the app's actions, the app looks keys up).
 const CIRCLES_LEFT: &[&str] = &["mission", "physics", "tui"];
 
 /// A module path, `["live", "track"]`.

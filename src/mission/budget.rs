@@ -7,7 +7,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::FieldError;
-use super::validate::{err, fmt_value, range};
+use super::error::{err, fmt_value, range};
 
 /// Most components in a budget, and most of one component.
 pub const MAX_COMPONENTS: usize = 1000;

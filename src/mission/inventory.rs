@@ -6,7 +6,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::FieldError;
-use super::validate::{err, fmt_value, range};
+use super::error::{err, fmt_value, range};
 
 /// Most kinds of weight or plate in an inventory.
 pub const MAX_KINDS: usize = 100;

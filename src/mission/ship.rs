@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::FieldError;
-use super::validate::range;
+use super::error::range;
 
 /// The `[ship]` table.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
