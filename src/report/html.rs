@@ -2,28 +2,14 @@
 
 use std::fmt::Write as _;
 
+pub use crate::html::escape_html;
+
 use super::Sheet;
 use super::figures::{
     ascent_line, calibrated_heading, checklist, checks, drift_lines, monte_carlo_heading,
     monte_carlo_note, predictions, shipped_line, verdict,
 };
 use super::svg::descent_svg;
-
-/// Escapes text for HTML element content and attribute values.
-pub fn escape_html(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&#39;"),
-            _ => out.push(c),
-        }
-    }
-    out
-}
 
 /// The HTML page.
 pub(super) fn html(s: &Sheet) -> String {
