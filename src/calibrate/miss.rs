@@ -35,8 +35,10 @@ pub struct CalibratedFigure {
     pub parameter: Parameter,
     /// Its fitted value, in the parameter's unit ([`Parameter::unit`]).
     pub fitted_value: f64,
-    /// The mission with the fitted values: the calibrated model.
-    pub mission: Mission,
+    /// The calibrated model: the mission with the fitted values, its water column built once
+    /// here (through a TEOS-10 column that is most of a prediction's cost), so [`beside`]
+    /// costs one assessment and one descent.
+    pub model: physics::Model,
 }
 
 /// A model that misses one of its logs.
@@ -160,11 +162,10 @@ pub fn beside(
     sample_interval_s: f64,
 ) -> Option<Beside> {
     let c = miss.calibrated.as_ref()?;
-    let model = physics::Model::new(&c.mission);
     Some(Beside {
         label: miss.calibrated_label()?,
-        assessment: physics::assess(&model, design, depth_m),
-        descent: physics::simulate(&model, design, depth_m, sample_interval_s),
+        assessment: physics::assess(&c.model, design, depth_m),
+        descent: physics::simulate(&c.model, design, depth_m, sample_interval_s),
     })
 }
 
@@ -234,7 +235,7 @@ pub fn check(mission: &Mission, logs: &[DiveLog]) -> Option<LogMiss> {
                 rms_m: c.rms_after_m(),
                 parameter: p,
                 fitted_value: c.value(p),
-                mission: c.mission,
+                model: physics::Model::new(&c.mission),
             })
         });
     Some(LogMiss {
