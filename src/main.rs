@@ -19,19 +19,19 @@ fn main() -> ExitCode {
                 let _ = e.print();
                 return ExitCode::from(lander::cli::EXIT_BAD_INPUT);
             }
-            eprintln!("lander: error: {}", lander::cli::values::one_line(&e));
+            lander::messages::error(lander::cli::values::one_line(&e));
             return ExitCode::from(lander::cli::EXIT_BAD_INPUT);
         }
     };
     // TERM, HUP and INT remove the temporary files of writes in progress before the process
     // ends (the planner takes them over to restore the terminal and keep unsaved edits).
     if let Err(e) = lander::signals::install() {
-        eprintln!("lander: warning: {e}");
+        lander::messages::warning(e);
     }
     match lander::cli::run(cli) {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("lander: error: {e}");
+            lander::messages::error(e);
             ExitCode::from(lander::cli::EXIT_BAD_INPUT)
         }
     }

@@ -130,12 +130,7 @@ pub fn escape_markdown(text: &str) -> String {
     out
 }
 
-fn num(value: Option<f64>, decimals: usize, unit: &str) -> String {
-    match value {
-        Some(v) => format!("{v:.decimals$} {unit}"),
-        None => "—".to_string(),
-    }
-}
+use crate::format::with_unit as num;
 
 fn band(p: Option<Percentiles>, decimals: usize) -> [String; 3] {
     match p {
@@ -144,7 +139,7 @@ fn band(p: Option<Percentiles>, decimals: usize) -> [String; 3] {
             format!("{:.decimals$}", q.p50),
             format!("{:.decimals$}", q.p95),
         ],
-        None => ["—".into(), "—".into(), "—".into()],
+        None => [crate::format::MISSING.into(), crate::format::MISSING.into(), crate::format::MISSING.into()],
     }
 }
 
@@ -203,7 +198,7 @@ fn predictions(s: &Sheet) -> Vec<Row> {
             match (s.plan.release_after_h, s.plan.surfacing_time_h(landed)) {
                 (Some(r), Some(t)) => format!("{t:.2} h (released {r:.2} h after landing)"),
                 (None, _) => "no release time planned".into(),
-                _ => "—".into(),
+                _ => crate::format::MISSING.into(),
             },
             empty(),
         ),
@@ -233,10 +228,10 @@ fn checks(s: &Sheet) -> Vec<[String; 6]> {
                 name.to_string(),
                 num(c.value, decimals, c.kind.unit()),
                 format!("{rel} {:.decimals$} {}", c.limit, c.kind.unit()),
-                c.margin.map_or("—".into(), |m| {
+                c.margin.map_or(crate::format::MISSING.into(), |m| {
                     format!("{m:+.decimals$} {}", c.kind.unit())
                 }),
-                p.map_or("—".into(), |p| format!("{p:.3}")),
+                p.map_or(crate::format::MISSING.into(), |p| format!("{p:.3}")),
             ]
         })
         .collect();
@@ -247,7 +242,7 @@ fn checks(s: &Sheet) -> Vec<[String; 6]> {
         format!("{:.1} kg", a.min_lift_kg),
         "> 0.0 kg".to_string(),
         format!("{:+.1} kg", a.min_lift_kg),
-        f.map_or("—".into(), |f| format!("{:.3}", f.rises)),
+        f.map_or(crate::format::MISSING.into(), |f| format!("{:.3}", f.rises)),
     ]);
     rows.extend(s.deck.iter().flat_map(crate::deck::sheet_check_rows));
     rows

@@ -5,9 +5,8 @@ use std::process::ExitCode;
 
 use super::args::Format;
 use super::optimize::OptimizeArgs;
-use super::{CliError, EXIT_CHECK_FAILED, EXIT_OK, print};
+use super::{CliError, EXIT_CHECK_FAILED, EXIT_OK};
 use crate::deck::{self, budget, pareto};
-use crate::fsutil::write_atomic;
 use crate::mission::Mission;
 use crate::optimize::nsga2::Settings;
 use crate::physics::Model;
@@ -114,11 +113,12 @@ pub fn run(
             o
         }
     };
+    let mut to_stderr = false;
     if let Some(out) = &args.out {
         let body = csv(&set, inv, sphere).map_err(|e| CliError::Output(e.to_string()))?;
-        write_atomic(out, body.as_bytes()).map_err(CliError::Output)?;
+        to_stderr = super::output::write_out("--out", out, body.as_bytes(), args.force)?;
     }
-    print(&text);
+    super::output::summary(&text, to_stderr);
     Ok(ExitCode::from(if set.points.is_empty() {
         EXIT_CHECK_FAILED
     } else {

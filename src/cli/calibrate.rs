@@ -265,9 +265,7 @@ fn report(p: &Prepared, written: Option<String>) -> CalibrateReport {
     }
 }
 
-fn opt(v: Option<f64>, decimals: usize) -> String {
-    v.map_or_else(|| "n/a".to_string(), |v| format!("{v:.decimals$}"))
-}
+use crate::format::fixed as opt;
 
 /// The text rendering.
 pub fn text(r: &CalibrateReport) -> String {
@@ -350,7 +348,7 @@ pub fn text(r: &CalibrateReport) -> String {
         opt(r.observed_landing_min, 1)
     ));
     match &r.written {
-        Some(p) => line(format!("Wrote        {p}")),
+        Some(_) => {}
         None => line("Not written  (give --write OUT.toml to save the calibrated mission)".into()),
     }
     out
@@ -521,10 +519,10 @@ fn warn_if_logs_do_not_resolve(path: &std::path::Path, text: &str) {
         text: text.to_string(),
     };
     if let Err(e) = crate::divelog::load_for_mission(&m, &source) {
-        eprintln!(
-            "lander: warning: {shown}: its site.dive_logs do not resolve from its folder ({e}); \
+        crate::messages::warning(format!(
+            "{shown}: its site.dive_logs do not resolve from its folder ({e}); \
              edit the paths or write it beside the original"
-        );
+        ));
     }
 }
 
@@ -572,6 +570,6 @@ pub fn log_miss(resolved: &Resolved) -> Option<calibrate::miss::LogMiss> {
 /// report, so JSON and captures stay as they are).
 pub fn warn_log_miss(resolved: &Resolved) {
     if let Some(miss) = log_miss(resolved) {
-        eprintln!("lander: warning: {}", miss.line());
+        crate::messages::warning(miss.line());
     }
 }

@@ -139,9 +139,7 @@ pub fn report(r: &Resolved, log_name: &str, c: &Comparison) -> CompareReport {
     }
 }
 
-fn opt(v: Option<f64>, decimals: usize, unit: &str) -> String {
-    v.map_or_else(|| "n/a".to_string(), |v| format!("{v:.decimals$} {unit}"))
-}
+use crate::format::with_unit as opt;
 
 /// Minutes to a tenth, without a trailing `.0`.
 fn tenths(min: f64) -> f64 {

@@ -6,9 +6,8 @@ use std::process::ExitCode;
 use clap::Args;
 
 use super::args::Format;
-use super::{CliError, EXIT_OK, print};
+use super::{CliError, EXIT_OK};
 use crate::deck::{self, cruise, render, stations};
-use crate::fsutil::write_atomic;
 use crate::mission;
 use crate::physics::Model;
 use crate::report::{self, SheetFormat};
@@ -31,6 +30,9 @@ pub struct CruiseArgs {
     /// pre-dive sheet (written whole or not at all).
     #[arg(long, value_name = "cruise.html")]
     pub out: Option<PathBuf>,
+    /// Replace an output file even if it is read-only.
+    #[arg(long)]
+    pub force: bool,
     /// Monte Carlo samples per station (0-10000000; 0: none).
     #[arg(long, value_name = "N", default_value_t = 10_000)]
     pub monte_carlo: usize,
@@ -46,9 +48,7 @@ fn read_text(path: &std::path::Path) -> Result<String, CliError> {
             "{name}: is a folder, not a station list"
         )));
     }
-    let bytes =
-        std::fs::read(path).map_err(|e| CliError::Usage(format!("{name}: cannot read: {e}")))?;
-    String::from_utf8(bytes).map_err(|_| CliError::Usage(format!("{name}: not UTF-8 text")))
+    crate::fsutil::read_text(path).map_err(CliError::Usage)
 }
 
 /// Runs `cruise`.
@@ -59,6 +59,9 @@ pub fn run(args: &CruiseArgs) -> Result<ExitCode, CliError> {
             args.monte_carlo,
             crate::montecarlo::MAX_SAMPLES
         )));
+    }
+    if let Some(out) = &args.out {
+        super::output::check_out("--out", out, args.force)?;
     }
     let file = args.stations.display().to_string();
     let list = stations::parse(&read_text(&args.stations)?, &file)
@@ -97,6 +100,7 @@ pub fn run(args: &CruiseArgs) -> Result<ExitCode, CliError> {
         }
         Format::Csv => render::csv(&plan).map_err(|e| CliError::Output(e.to_string()))?,
     };
+    let mut to_stderr = false;
     if let Some(out) = &args.out {
         let mut sheets = Vec::new();
         for s in &plan.stations {
@@ -124,9 +128,10 @@ pub fn run(args: &CruiseArgs) -> Result<ExitCode, CliError> {
             .map_err(|e| CliError::Usage(e.to_string()))?;
             sheets.push(report::render(&sheet, SheetFormat::Html));
         }
-        write_atomic(out, render::html(&plan, &sheets).as_bytes()).map_err(CliError::Output)?;
+        to_stderr =
+            super::output::write_out("--out", out, render::html(&plan, &sheets).as_bytes(), args.force)?;
     }
-    print(&text);
+    super::output::summary(&text, to_stderr);
     Ok(ExitCode::from(EXIT_OK))
 }
 

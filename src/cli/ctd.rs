@@ -30,6 +30,9 @@ pub struct CtdArgs {
     /// Write a mission that uses this cast (`[water] model = "cast"`) to this file.
     #[arg(long, value_name = "OUT.toml")]
     pub write: Option<PathBuf>,
+    /// Replace an output file even if it is read-only.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// A cast read and processed, with the name to show.
@@ -46,7 +49,7 @@ pub struct Read {
 /// Reads and processes a cast file; errors name the file and line.
 pub fn read(path: &Path, options: &Options) -> Result<Read, String> {
     let shown = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| format!("{shown}: cannot read: {e}"))?;
+    let bytes = crate::fsutil::read_limited(path).map_err(|e| format!("{shown}: {e}"))?;
     analyse(&shown, &bytes, options)
 }
 
@@ -371,8 +374,8 @@ fn write_mission(a: &CtdArgs, r: &Read, out: &Path) -> Result<(), CliError> {
     let text = cast_mission_text(&source.text, &source.display_name(), &rel, r)
         .map_err(CliError::Usage)?;
     let shown = out.display().to_string();
-    let cast_bytes = std::fs::read(&a.file)
-        .map_err(|e| CliError::Usage(format!("{}: cannot read: {e}", a.file.display())))?;
+    let cast_bytes = crate::fsutil::read_limited(&a.file)
+        .map_err(|e| CliError::Usage(format!("{}: {e}", a.file.display())))?;
     crate::mission::load::parse_with(&text, &shown, &|_| Ok(cast_bytes.clone()))?;
-    crate::fsutil::write_atomic(out, text.as_bytes()).map_err(CliError::Output)
+    super::output::write_out("--write", out, text.as_bytes(), a.force).map(|_| ())
 }

@@ -149,9 +149,6 @@ fn text(r: &FitReport, names: &[(&str, &str)]) -> String {
             row.x, row.y, row.fitted, row.residual
         ));
     }
-    if let Some(w) = &r.written {
-        out.push_str(&format!("\nWrote        {w}\n"));
-    }
     out
 }
 

@@ -143,6 +143,9 @@ pub struct ImportTrackArgs {
     /// The dive log to write (CSV, time_s,depth_m).
     #[arg(long, value_name = "LOG.csv")]
     pub out: PathBuf,
+    /// Replace an output file even if it is read-only.
+    #[arg(long)]
+    pub force: bool,
     /// Output of the summary (text or json).
     #[arg(long, value_enum, default_value_t = super::args::Format::Text)]
     pub format: super::args::Format,
@@ -262,7 +265,7 @@ pub fn run(a: &LiveArgs) -> Result<ExitCode, CliError> {
                     break;
                 }
             }
-            Event::Status(m) => eprintln!("lander live: {m}"),
+            Event::Status(m) => crate::messages::status(m),
             Event::End => break,
         }
     }
@@ -285,11 +288,7 @@ pub fn run(a: &LiveArgs) -> Result<ExitCode, CliError> {
     Ok(ExitCode::from(EXIT_OK))
 }
 
-/// `h:mm:ss` of a duration, s.
-fn hms(t_s: f64) -> String {
-    let t = t_s.max(0.0).round() as u64;
-    format!("{}:{:02}:{:02}", t / 3600, t / 60 % 60, t % 60)
-}
+use crate::format::hms;
 
 /// One readable line per fix (`--format text`).
 pub fn text_line(s: &Session, r: &Report) -> String {
@@ -408,12 +407,8 @@ fn summary_text(s: &session::Summary, dropped: u64, errors: u64) -> String {
 pub fn run_import(a: &ImportTrackArgs) -> Result<ExitCode, CliError> {
     let mut s = session(&a.design, a.drop_time.as_deref())?;
     let shown = a.file.display().to_string();
-    let bytes = std::fs::read(&a.file).map_err(|e| {
-        CliError::Usage(match e.kind() {
-            std::io::ErrorKind::NotFound => format!("{shown}: no such file"),
-            _ => format!("{shown}: cannot read: {e}"),
-        })
-    })?;
+    let bytes =
+        crate::fsutil::read_limited(&a.file).map_err(|e| CliError::Usage(format!("{shown}: {e}")))?;
     let mut rows = Vec::new();
     let mut take = |s: &mut Session, line: &[u8]| {
         if let Some(f) = s.line(line).and_then(|r| r.fix)
@@ -444,7 +439,14 @@ pub fn run_import(a: &ImportTrackArgs) -> Result<ExitCode, CliError> {
             rows.len()
         ))
     })?;
-    crate::fsutil::write_atomic(&a.out, text.as_bytes()).map_err(CliError::Output)?;
+    let to_stderr = crate::fsutil::is_stdout(&a.out);
+    crate::fsutil::write_atomic_with(
+        &a.out,
+        text.as_bytes(),
+        crate::fsutil::WriteOptions { force: a.force },
+    )
+    .map_err(|e| CliError::Output(format!("--out {e}")))?;
+    crate::messages::wrote_with(&a.out, &format!("{} fixes", rows.len()));
     let summary = s.summary();
     let report = match a.format {
         super::args::Format::Json => {
@@ -454,12 +456,8 @@ pub fn run_import(a: &ImportTrackArgs) -> Result<ExitCode, CliError> {
             }
             v.to_string()
         }
-        _ => format!(
-            "{}\nwrote {out_shown}: {} fixes",
-            summary_text(&summary, 0, 0),
-            rows.len()
-        ),
+        _ => summary_text(&summary, 0, 0),
     };
-    super::print(&format!("{report}\n"));
+    super::output::summary(&format!("{report}\n"), to_stderr);
     Ok(ExitCode::from(EXIT_OK))
 }

@@ -21,6 +21,9 @@ pub struct ManArgs {
     /// Write the page to FILE (atomically) instead of standard output; `-` is standard output.
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
+    /// Replace an output file even if it is read-only.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// The names of the subcommands that have a page.
@@ -71,11 +74,10 @@ fn shorten(s: &str) -> String {
 pub fn run(args: &ManArgs) -> Result<ExitCode, CliError> {
     let text = page(args.subcommand.as_deref())?;
     match &args.out {
-        Some(path) if path.as_os_str() != "-" => {
-            crate::fsutil::write_atomic(path, text.as_bytes()).map_err(CliError::Output)?;
-            eprintln!("wrote {}", path.display());
+        Some(path) => {
+            super::output::write_out("--out", path, text.as_bytes(), args.force)?;
         }
-        _ => super::print(&text),
+        None => super::print(&text),
     }
     Ok(ExitCode::from(super::EXIT_OK))
 }

@@ -7,7 +7,6 @@ use std::process::ExitCode;
 use clap::Args;
 
 use super::{CliError, EXIT_OK, print};
-use crate::fsutil::write_atomic;
 use crate::mission;
 
 /// Arguments of `migrate`.
@@ -19,6 +18,9 @@ pub struct MigrateArgs {
     /// Write the schema-2 file here (whole or not at all). Omitted: standard output.
     #[arg(long, value_name = "OUT")]
     pub write: Option<PathBuf>,
+    /// Replace an output file even if it is read-only.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Runs `migrate`: the file must load; the migrated text must load too before it is written.
@@ -29,7 +31,9 @@ pub fn run(args: &MigrateArgs) -> Result<ExitCode, CliError> {
         .map_err(|e| CliError::Usage(e.to_string()))?;
     mission::parse(&text, &format!("{name} (migrated)"))?;
     match &args.write {
-        Some(out) => write_atomic(out, text.as_bytes()).map_err(CliError::Output)?,
+        Some(out) => {
+            super::output::write_out("--write", out, text.as_bytes(), args.force)?;
+        }
         None => print(&text),
     }
     Ok(ExitCode::from(EXIT_OK))

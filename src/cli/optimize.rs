@@ -1,7 +1,6 @@
 //! `lander optimize`: the Pareto set of descent time against subsidence (NSGA-II), measured
 //! against the exact front, with the knee point and the designs nearest a target.
 
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -148,54 +147,6 @@ fn positive(flag: &str, value: Option<f64>, unit: &str) -> Result<(), CliError> 
     }
 }
 
-/// Prints progress to standard error once a run has lasted a second.
-struct Meter {
-    start: Instant,
-    last_s: f64,
-    shown: bool,
-    terminal: bool,
-}
-
-impl Meter {
-    fn new() -> Self {
-        Meter {
-            start: Instant::now(),
-            last_s: 0.0,
-            shown: false,
-            terminal: std::io::stderr().is_terminal(),
-        }
-    }
-
-    fn tick(&mut self, p: Progress) {
-        let now = self.start.elapsed().as_secs_f64();
-        let every = if self.terminal { 0.2 } else { 1.0 };
-        if now < 1.0 || now - self.last_s < every {
-            return;
-        }
-        self.last_s = now;
-        self.shown = true;
-        let line = format!(
-            "lander optimize: {}/{} evaluations ({:.0} %), generation {}, {:.1} s",
-            p.evaluations,
-            p.budget,
-            100.0 * p.evaluations as f64 / p.budget.max(1) as f64,
-            p.generation,
-            now
-        );
-        if self.terminal {
-            eprint!("\r{line}");
-        } else {
-            eprintln!("{line}");
-        }
-    }
-
-    fn finish(&self) {
-        if self.shown && self.terminal {
-            eprintln!();
-        }
-    }
-}
-
 fn summary(front: &ExactFront) -> FrontSummary {
     let ((t0, d0), (t1, d1)) = front.extremes();
     FrontSummary {
@@ -331,8 +282,12 @@ pub fn run(args: &OptimizeArgs) -> Result<ExitCode, CliError> {
             (set, from)
         }
         None => {
-            let mut meter = Meter::new();
-            let result = optimize::optimize(&mission, &settings, |p| meter.tick(p));
+            let meter = crate::messages::Progress::new("optimize: evaluations");
+            let result = optimize::optimize(&mission, &settings, |p: Progress| {
+                meter.tick_with(p.evaluations, p.budget, || {
+                    format!("generation {}", p.generation)
+                });
+            });
             meter.finish();
             match result {
                 Ok(set) => {
@@ -343,7 +298,7 @@ pub fn run(args: &OptimizeArgs) -> Result<ExitCode, CliError> {
                     (set, from)
                 }
                 Err(OptimizeError::Infeasible(least)) => {
-                    eprintln!("lander: {}: {least}", source.display_name());
+                    crate::messages::error(format!("{}: {least}", source.display_name()));
                     return Ok(ExitCode::from(EXIT_CHECK_FAILED));
                 }
                 Err(OptimizeError::Settings(e)) => {

@@ -227,20 +227,7 @@ fn report(
     }
 }
 
-fn opt(value: Option<f64>, decimals: usize, unit: &str) -> String {
-    match value {
-        Some(v) => format!("{v:.decimals$} {unit}"),
-        None => "—".to_string(),
-    }
-}
-
-/// Formats a signed margin with its sign.
-fn signed(value: Option<f64>, decimals: usize) -> String {
-    match value {
-        Some(v) => format!("{v:+.decimals$}"),
-        None => "—".to_string(),
-    }
-}
+use crate::format::{signed, with_unit as opt};
 
 /// The check lines, one per check, e.g. `✓ PASS  descent time   2.46 h <= 3.00 h   margin +0.54 h`.
 pub fn check_lines(checks: &[CheckRow]) -> Vec<String> {
@@ -381,7 +368,7 @@ pub fn text(r: &Report) -> String {
             "Surfaces",
             match r.surfacing_time_h {
                 Some(t) => format!("{t:.2} h after the drop ({h:.2} h on the seabed)"),
-                None => "—".to_string(),
+                None => crate::format::MISSING.to_string(),
             },
         ));
     }
@@ -436,7 +423,7 @@ pub fn monte_carlo_lines(mc: &crate::montecarlo::MonteCarlo) -> Vec<String> {
             "{:.decimals$} / {:.decimals$} / {:.decimals$} {unit}",
             q.p5, q.p50, q.p95
         ),
-        None => "—".to_string(),
+        None => crate::format::MISSING.to_string(),
     };
     let f = &mc.failure_probability;
     vec![
@@ -523,10 +510,11 @@ pub fn csv(r: &Report) -> Result<String, csv::Error> {
     Ok(String::from_utf8_lossy(&bytes).into_owned())
 }
 
-/// Writes a command's output document to `path` given with `flag` (`-`: standard output),
-/// atomically and safely ([`crate::fsutil::write_atomic_with`]; a read-only target needs
-/// `force`). Returns whether it went to standard output, so the caller can send its summary
-/// to standard error instead and keep the document clean.
+/// The one writer of every command's output file: writes the document to `path` given with
+/// `flag` (`-`: standard output), atomically and safely ([`crate::fsutil::write_atomic_with`];
+/// a read-only target needs `force`), and reports it (`lander: wrote PATH`,
+/// [`crate::messages::wrote`]). Returns whether it went to standard output, so the caller can
+/// send its summary to standard error instead and keep the document clean.
 pub fn write_out(
     flag: &str,
     path: &std::path::Path,
@@ -535,6 +523,7 @@ pub fn write_out(
 ) -> Result<bool, super::CliError> {
     crate::fsutil::write_atomic_with(path, bytes, crate::fsutil::WriteOptions { force })
         .map_err(|e| super::CliError::Output(format!("{flag} {e}")))?;
+    crate::messages::wrote(path);
     Ok(crate::fsutil::is_stdout(path))
 }
 
@@ -555,59 +544,4 @@ pub fn summary(text: &str, to_stderr: bool) {
     }
 }
 
-/// Progress of a long run on standard error: nothing for the first second, then a line at
-/// most every second (`\r`-updated on a terminal). Safe to call from several threads.
-pub struct Progress {
-    what: &'static str,
-    start: std::time::Instant,
-    last_ms: std::sync::atomic::AtomicU64,
-    terminal: bool,
-}
-
-impl Progress {
-    /// A meter for `what` (e.g. `Monte Carlo`).
-    pub fn new(what: &'static str) -> Self {
-        use std::io::IsTerminal;
-        Progress {
-            what,
-            start: std::time::Instant::now(),
-            last_ms: std::sync::atomic::AtomicU64::new(0),
-            terminal: std::io::stderr().is_terminal(),
-        }
-    }
-
-    /// Reports `done` of `total`.
-    pub fn tick(&self, done: usize, total: usize) {
-        use std::sync::atomic::Ordering;
-        let now_ms = self.start.elapsed().as_millis() as u64;
-        let last = self.last_ms.load(Ordering::Relaxed);
-        if now_ms < 1000 || now_ms < last + 1000 {
-            return;
-        }
-        if self
-            .last_ms
-            .compare_exchange(last, now_ms, Ordering::Relaxed, Ordering::Relaxed)
-            .is_err()
-        {
-            return;
-        }
-        let line = format!(
-            "lander: {} {done}/{total} ({:.0} %), {:.1} s (Ctrl+C stops)",
-            self.what,
-            100.0 * done as f64 / total.max(1) as f64,
-            now_ms as f64 / 1000.0
-        );
-        if self.terminal {
-            eprint!("\r{line}");
-        } else {
-            eprintln!("{line}");
-        }
-    }
-
-    /// Ends the line on a terminal if anything was shown.
-    pub fn finish(&self) {
-        if self.terminal && self.last_ms.load(std::sync::atomic::Ordering::Relaxed) > 0 {
-            eprintln!();
-        }
-    }
-}
+pub use crate::messages::Progress;

@@ -101,9 +101,7 @@ pub fn run(args: &ReportArgs) -> Result<ExitCode, CliError> {
     let page = report::render(&sheet, format);
     match &args.out {
         Some(path) => {
-            if !super::output::write_out("--out", path, page.as_bytes(), args.force)? {
-                print(&format!("wrote {}\n", path.display()));
-            }
+            super::output::write_out("--out", path, page.as_bytes(), args.force)?;
         }
         None => print(&page),
     }

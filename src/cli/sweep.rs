@@ -194,7 +194,7 @@ fn table(
         let mut row = format!("{:>6}", axis_label(s.y.variable, y));
         for ix in 0..s.x.values.len() {
             let c = s.cell(ix, iy);
-            let value = pick(c).map_or_else(|| "—".to_string(), |v| format!("{v:.decimals$}"));
+            let value = crate::format::fixed(pick(c), decimals);
             // A lander that does not sink fails everything; "S" says it all.
             let flags: String = if c.failed.has(CheckKind::Sinks) {
                 "S".to_string()

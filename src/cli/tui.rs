@@ -165,8 +165,8 @@ pub fn run_default(display: &DisplayArgs) -> Result<ExitCode, CliError> {
         return run(&display.apply(TuiArgs::default()));
     }
     let code = super::simulate::run(&super::simulate::SimulateArgs::default_mission())?;
-    eprintln!(
-        "hint: run `lander` in a terminal for the interactive planner; `lander --help` lists the commands"
+    crate::messages::hint(
+        "run `lander` in a terminal for the interactive planner; `lander --help` lists the commands"
     );
     Ok(code)
 }

@@ -100,6 +100,34 @@ pub fn one_line(e: &clap::Error) -> String {
             .unwrap_or_else(|| "is not valid".to_string());
         return format!("{flag} = {}: {reason}", crate::input::echo(&value));
     }
+    if matches!(e.kind(), ErrorKind::MissingRequiredArgument)
+        && let Some(ContextValue::Strings(missing)) = e.get(ContextKind::InvalidArg)
+    {
+        let usage = match e.get(ContextKind::Usage) {
+            Some(ContextValue::StyledStr(u)) => u.to_string(),
+            _ => String::new(),
+        };
+        let command = usage_command(&usage);
+        // A required group shows as `<--udp <ADDR:PORT>|--tcp <HOST:PORT>>`: one of them.
+        let names: Vec<String> = missing
+            .iter()
+            .map(|m| match m.strip_prefix('<').and_then(|g| g.strip_suffix('>')) {
+                Some(group) if group.contains('|') => {
+                    format!("(one of {})", group.split('|').collect::<Vec<_>>().join(", "))
+                }
+                _ => m.clone(),
+            })
+            .collect();
+        let names = names.join(", ");
+        let what = if missing.len() == 1 {
+            "argument"
+        } else {
+            "arguments"
+        };
+        return crate::input::echo_line(&format!(
+            "{command}: missing the required {what} {names} (see {command} --help)"
+        ));
+    }
     let rendered = e.to_string();
     let first = rendered
         .lines()
@@ -114,6 +142,27 @@ pub fn one_line(e: &clap::Error) -> String {
         .map(|t| format!(" {t}"))
         .collect();
     crate::input::echo_line(&format!("{first}{tip} (see --help)"))
+}
+
+/// The command a clap usage line names (`Usage: lander sweep <X> <Y>` gives `lander sweep`).
+fn usage_command(usage: &str) -> String {
+    let line = usage
+        .lines()
+        .map(str::trim)
+        .find(|l| !l.is_empty())
+        .unwrap_or("");
+    let line = line.strip_prefix("Usage:").unwrap_or(line).trim();
+    let words: Vec<&str> = line
+        .split_whitespace()
+        .take_while(|w| {
+            !w.starts_with('<') && !w.starts_with('[') && !w.starts_with('-') && *w != "|"
+        })
+        .collect();
+    if words.is_empty() {
+        "lander".to_string()
+    } else {
+        words.join(" ")
+    }
 }
 
 #[cfg(test)]

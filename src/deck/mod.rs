@@ -230,7 +230,7 @@ pub fn sheet_check_rows(d: &DesignDeck) -> Vec<[String; 6]> {
                 format!("{:.dec$} {unit}", c.value),
                 format!("{rel} {:.dec$} {unit}", c.limit),
                 format!("{:+.dec$} {unit}", c.margin),
-                "—".to_string(),
+                crate::format::MISSING.to_string(),
             ]
         })
         .collect()

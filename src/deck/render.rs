@@ -30,7 +30,7 @@ pub fn worst_failure(mc: &MonteCarlo) -> (&'static str, f64) {
 }
 
 fn h(v: Option<f64>) -> String {
-    v.map_or("—".to_string(), |x| format!("{x:.2}"))
+    crate::format::fixed(v, 2)
 }
 
 fn p_fail(s: &StationPlan) -> String {
@@ -47,7 +47,7 @@ fn p_fail(s: &StationPlan) -> String {
                 format!("{p:.4} ± {:.4} ({name})", standard_error(p, mc.samples))
             }
         }
-        None => "—".to_string(),
+        None => crate::format::MISSING.to_string(),
     }
 }
 
@@ -84,7 +84,7 @@ pub fn text(c: &Cruise, inventory: &super::inventory::Inventory) -> String {
         "checks"
     );
     for (i, s) in c.stations.iter().enumerate() {
-        let (n, b, a) = s.design.map_or(("—".into(), "—".into(), "—".into()), |d| {
+        let (n, b, a) = s.design.map_or((crate::format::MISSING.into(), crate::format::MISSING.into(), crate::format::MISSING.into()), |d| {
             (
                 d.spheres.to_string(),
                 format!("{:.1}", d.ballast_kg),
@@ -375,9 +375,9 @@ pub fn html(c: &Cruise, sheets: &[String]) -> String {
             i + 1,
             escape_html(&s.name),
             s.depth_m,
-            d.map_or("—".into(), |d| d.spheres.to_string()),
-            d.map_or("—".into(), |d| format!("{:.1}", d.ballast_kg)),
-            d.map_or("—".into(), |d| format!("{:.2}", d.plate_area_m2)),
+            d.map_or(crate::format::MISSING.into(), |d| d.spheres.to_string()),
+            d.map_or(crate::format::MISSING.into(), |d| format!("{:.1}", d.ballast_kg)),
+            d.map_or(crate::format::MISSING.into(), |d| format!("{:.2}", d.plate_area_m2)),
             h(s.descent_time_h),
             h(s.bottom_time_h),
             h(s.ascent_time_h),

@@ -303,14 +303,14 @@ pub fn cast_reader(base: Option<std::path::PathBuf>) -> impl Fn(&str) -> Result<
             ));
         };
         let path = base.join(rel);
-        std::fs::read(&path).map_err(|e| match e.kind() {
-            std::io::ErrorKind::NotFound => {
+        crate::fsutil::read_limited(&path).map_err(|e| match e.as_str() {
+            "no such file" => {
                 format!(
                     "{}: no such file (relative to the mission file)",
                     path.display()
                 )
             }
-            _ => format!("{}: cannot read: {e}", path.display()),
+            _ => format!("{}: {e}", path.display()),
         })
     }
 }

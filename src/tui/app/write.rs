@@ -218,7 +218,7 @@ impl App {
             return;
         };
         // Refuse to overwrite edits made to the file by someone else since it was read.
-        match std::fs::read_to_string(&path) {
+        match crate::fsutil::read_text(&path) {
             Ok(now) if now != self.source.text => {
                 self.error(format!(
                     "{} changed on disk since it was opened: not saved (S saves elsewhere)",

@@ -42,12 +42,7 @@ pub const KEYS: &[(&str, &str)] = &[
     ("?", "help"),
 ];
 
-/// `h:mm:ss` of a duration, s (negative shown with a minus).
-fn hms(t_s: f64) -> String {
-    let sign = if t_s < 0.0 { "-" } else { "" };
-    let t = t_s.abs().round() as u64;
-    format!("{sign}{}:{:02}:{:02}", t / 3600, t / 60 % 60, t % 60)
-}
+use crate::format::hms;
 
 /// Draws the whole view.
 pub fn render(frame: &mut Frame, app: &LiveView) {

@@ -10,9 +10,7 @@ use crate::physics::{Check, CheckKind, Outcome};
 use crate::tui::app::App;
 use crate::tui::theme::{self, Theme};
 
-fn fmt(v: Option<f64>, decimals: usize) -> String {
-    v.map_or_else(|| "—".to_string(), |v| format!("{v:.decimals$}"))
-}
+use crate::format::fixed as fmt;
 
 /// The two lines of one check: verdict and name, then value, limit and margin.
 pub fn check_lines(c: &Check) -> (String, String) {
@@ -37,9 +35,7 @@ pub fn check_lines(c: &Check) -> (String, String) {
         CheckKind::Sinks => format!("{:.1}", c.limit),
         _ => format!("{:.decimals$}", c.limit),
     };
-    let margin = c
-        .margin
-        .map_or_else(|| "—".to_string(), |m| format!("{m:+.decimals$}"));
+    let margin = crate::format::signed(c.margin, decimals);
     let body = format!(
         "{} {relation} {limit} {unit}  margin {margin}",
         fmt(c.value, decimals),
