@@ -11,10 +11,7 @@ pub fn fixed(v: Option<f64>, decimals: usize) -> String {
 
 /// `v` with `decimals` decimals and its unit (`2.46 h`), or [`MISSING`].
 pub fn with_unit(v: Option<f64>, decimals: usize, unit: &str) -> String {
-    v.map_or_else(
-        || MISSING.to_string(),
-        |v| format!("{v:.decimals$} {unit}"),
-    )
+    v.map_or_else(|| MISSING.to_string(), |v| format!("{v:.decimals$} {unit}"))
 }
 
 /// `v` with its sign and `decimals` decimals (`+0.54`), or [`MISSING`].

@@ -139,7 +139,11 @@ fn band(p: Option<Percentiles>, decimals: usize) -> [String; 3] {
             format!("{:.decimals$}", q.p50),
             format!("{:.decimals$}", q.p95),
         ],
-        None => [crate::format::MISSING.into(), crate::format::MISSING.into(), crate::format::MISSING.into()],
+        None => [
+            crate::format::MISSING.into(),
+            crate::format::MISSING.into(),
+            crate::format::MISSING.into(),
+        ],
     }
 }
 

@@ -374,7 +374,7 @@ fn fit_plate_and_added_mass_recover_the_paper_and_write() {
         ])
         .assert()
         .success()
-        .stdout(predicate::str::contains("Wrote"));
+        .stderr(predicate::str::contains(format!("lander: wrote {out}")));
     let text = std::fs::read_to_string(&out).unwrap();
     assert!(
         text.contains("plate_factor = [9.92, -23.17, 14.29] # fitted by `lander fit-plate"),

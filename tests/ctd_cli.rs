@@ -160,20 +160,28 @@ fn a_cast_mission_plans_a_dive_and_says_where_the_cast_stops() {
     assert!(out.contains("CTD cast north-pacific-small.cnv"), "{out}");
     assert!(out.contains("Descent time (from rest)"), "{out}");
     assert!(
-        out.contains("stops at 196 m, above the 5133 m seabed")
-            && out.contains("0.05 kg/m³ denser"),
-        "{out}"
+        err.contains(
+            "lander: warning: cast north-pacific-small.cnv stops at 196 m, above the 5133 m seabed"
+        ) && err.contains("0.05 kg/m³ denser"),
+        "{err}"
     );
-    let (code, out, _) = run(&["check", s(&m)]);
+    let (code, out, err) = run(&["check", s(&m)]);
     assert!(code == 0 || code == 1);
     assert!(
-        out.contains("warning: cast north-pacific-small.cnv stops at 196 m"),
-        "{out}"
+        !out.contains("warning"),
+        "warnings go to standard error: {out}"
+    );
+    assert!(
+        err.contains("lander: warning: cast north-pacific-small.cnv stops at 196 m"),
+        "{err}"
     );
     // A seabed inside the cast: no warning.
     let (code, out, err) = run(&["simulate", s(&m), "--depth", "150"]);
     assert_eq!(code, 0, "{err}");
-    assert!(!out.contains("stops at"), "{out}");
+    assert!(
+        !out.contains("stops at") && !err.contains("stops at"),
+        "{out}{err}"
+    );
 }
 
 #[test]
@@ -323,7 +331,11 @@ fn a_cast_mission_calibrates_and_its_calibrated_copy_loads_back() {
         s(&out),
     ]);
     assert_eq!(code, 0, "{err}");
-    assert!(stdout.contains("Wrote"), "{stdout}");
+    assert!(!stdout.contains("rote"), "{stdout}");
+    assert!(
+        err.contains(&format!("lander: wrote {}", out.display())),
+        "{err}"
+    );
     let (code, out, err) = run(&["simulate", s(&out)]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("CTD cast north-pacific-small.cnv"), "{out}");

@@ -55,7 +55,8 @@ fn cast_mission_check_in_the_chapter_is_current() {
             .expect("runs");
         (
             out.status.code().unwrap_or(-1),
-            String::from_utf8_lossy(&out.stdout).into_owned(),
+            String::from_utf8_lossy(&out.stdout).into_owned()
+                + &String::from_utf8_lossy(&out.stderr),
         )
     };
     let (code, _) = run_in(&["ctd", "north-pacific-small.cnv", "--write", "cast.toml"]);

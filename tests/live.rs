@@ -396,7 +396,11 @@ fn import_track_writes_a_dive_log() {
     let out = out_path.display().to_string();
     let (code, text, err) = common::run(&["import-track", REPLAY, "--out", &out]);
     assert_eq!(code, 0, "{err}");
-    assert!(text.contains("wrote"), "{text}");
+    assert!(!text.contains("wrote"), "{text}");
+    assert!(
+        err.contains(&format!("lander: wrote {out}: ")) && err.contains(" fixes"),
+        "{err}"
+    );
     let log = lander::divelog::parse(&std::fs::read_to_string(&out_path).expect("log"), "x")
         .expect("a dive log");
     assert_eq!(log.points.len(), 700);

@@ -296,9 +296,13 @@ fn cli_monte_carlo_json_and_bad_counts() {
         "{err}"
     );
     // No uncertainty declared: a warning, not an error.
-    let (code, out, _) = common::run(&["simulate", "--monte-carlo", "10"]);
+    let (code, out, err) = common::run(&["simulate", "--monte-carlo", "10"]);
     assert_eq!(code, 0);
-    assert!(out.contains("declares no [uncertainty]"), "{out}");
+    assert!(!out.contains("declares no [uncertainty]"), "{out}");
+    assert!(
+        err.contains("lander: warning: Monte Carlo: the mission declares no [uncertainty]"),
+        "{err}"
+    );
 }
 
 #[test]

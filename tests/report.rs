@@ -16,7 +16,8 @@ fn sheet_for(args: &[&str]) -> String {
     all.extend_from_slice(&["--out", o]);
     let (code, stdout, err) = run(&all);
     assert_eq!(code, 0, "{err}");
-    assert!(stdout.contains("wrote"), "{stdout}");
+    assert!(stdout.is_empty(), "{stdout}");
+    assert!(err.contains(&format!("lander: wrote {o}\n")), "{err}");
     std::fs::read_to_string(&out).expect("written")
 }
 

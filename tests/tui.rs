@@ -1075,7 +1075,7 @@ mod cli {
             stderr
                 .lines()
                 .last()
-                .is_some_and(|l| l.starts_with("hint: run `lander` in a terminal")),
+                .is_some_and(|l| l.starts_with("lander: hint: run `lander` in a terminal")),
             "{stderr}"
         );
     }

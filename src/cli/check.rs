@@ -47,7 +47,11 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
         warnings.push(d.warning());
     }
     let deck = crate::deck::design_deck(&r.mission, &r.design, r.depth_m);
+    if let Some(why) = deck.as_ref().and_then(|d| d.not_buildable.as_ref()) {
+        warnings.push(why.to_string());
+    }
     let feasible = a.feasible() && deck.as_ref().is_none_or(crate::deck::DesignDeck::feasible);
+    crate::messages::warnings(&warnings);
     let text = match args.format {
         Format::Text => {
             let mut s = format!(
@@ -68,9 +72,6 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
                     s.push_str(&l);
                     s.push('\n');
                 }
-            }
-            for w in &warnings {
-                s.push_str(&format!("warning: {w}\n"));
             }
             s
         }

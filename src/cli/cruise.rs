@@ -128,8 +128,12 @@ pub fn run(args: &CruiseArgs) -> Result<ExitCode, CliError> {
             .map_err(|e| CliError::Usage(e.to_string()))?;
             sheets.push(report::render(&sheet, SheetFormat::Html));
         }
-        to_stderr =
-            super::output::write_out("--out", out, render::html(&plan, &sheets).as_bytes(), args.force)?;
+        to_stderr = super::output::write_out(
+            "--out",
+            out,
+            render::html(&plan, &sheets).as_bytes(),
+            args.force,
+        )?;
     }
     super::output::summary(&text, to_stderr);
     Ok(ExitCode::from(EXIT_OK))

@@ -407,8 +407,8 @@ fn summary_text(s: &session::Summary, dropped: u64, errors: u64) -> String {
 pub fn run_import(a: &ImportTrackArgs) -> Result<ExitCode, CliError> {
     let mut s = session(&a.design, a.drop_time.as_deref())?;
     let shown = a.file.display().to_string();
-    let bytes =
-        crate::fsutil::read_limited(&a.file).map_err(|e| CliError::Usage(format!("{shown}: {e}")))?;
+    let bytes = crate::fsutil::read_limited(&a.file)
+        .map_err(|e| CliError::Usage(format!("{shown}: {e}")))?;
     let mut rows = Vec::new();
     let mut take = |s: &mut Session, line: &[u8]| {
         if let Some(f) = s.line(line).and_then(|r| r.fix)

@@ -172,6 +172,10 @@ fn report(
             plan.ascent.min_lift_kg, plan.ascent.min_lift_depth_m
         ));
     }
+    let deck = crate::deck::design_deck(&r.mission, &r.design, r.depth_m);
+    if let Some(why) = deck.as_ref().and_then(|d| d.not_buildable.as_ref()) {
+        warnings.push(why.to_string());
+    }
     Report {
         mission: r.mission.name.clone(),
         mission_file: r.source.display_name(),
@@ -223,7 +227,7 @@ fn report(
             .and_then(|d| d.surfacing_from_drop())
             .map(|o| o.bearing_deg()),
         monte_carlo: None,
-        deck: crate::deck::design_deck(&r.mission, &r.design, r.depth_m),
+        deck,
     }
 }
 
@@ -409,9 +413,6 @@ pub fn text(r: &Report) -> String {
         for l in monte_carlo_lines(mc) {
             line(l);
         }
-    }
-    for w in &r.warnings {
-        line(format!("warning: {w}"));
     }
     out
 }

@@ -177,5 +177,6 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode, CliError> {
         Format::Csv => output::csv(&report).map_err(|e| CliError::Output(e.to_string()))?,
     };
     output::summary(&text, to_stderr);
+    crate::messages::warnings(&report.warnings);
     Ok(ExitCode::from(EXIT_OK))
 }

@@ -166,7 +166,7 @@ pub fn run_default(display: &DisplayArgs) -> Result<ExitCode, CliError> {
     }
     let code = super::simulate::run(&super::simulate::SimulateArgs::default_mission())?;
     crate::messages::hint(
-        "run `lander` in a terminal for the interactive planner; `lander --help` lists the commands"
+        "run `lander` in a terminal for the interactive planner; `lander --help` lists the commands",
     );
     Ok(code)
 }

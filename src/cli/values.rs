@@ -111,12 +111,17 @@ pub fn one_line(e: &clap::Error) -> String {
         // A required group shows as `<--udp <ADDR:PORT>|--tcp <HOST:PORT>>`: one of them.
         let names: Vec<String> = missing
             .iter()
-            .map(|m| match m.strip_prefix('<').and_then(|g| g.strip_suffix('>')) {
-                Some(group) if group.contains('|') => {
-                    format!("(one of {})", group.split('|').collect::<Vec<_>>().join(", "))
-                }
-                _ => m.clone(),
-            })
+            .map(
+                |m| match m.strip_prefix('<').and_then(|g| g.strip_suffix('>')) {
+                    Some(group) if group.contains('|') => {
+                        format!(
+                            "(one of {})",
+                            group.split('|').collect::<Vec<_>>().join(", ")
+                        )
+                    }
+                    _ => m.clone(),
+                },
+            )
             .collect();
         let names = names.join(", ");
         let what = if missing.len() == 1 {

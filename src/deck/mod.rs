@@ -43,6 +43,7 @@ pub fn validate(m: &Mission) -> Result<(), FieldError> {
         return Ok(());
     }
     budget::check(&m.components)?;
+    unique_names(m)?;
     if let Some(f) = m.limits.depth_rating_safety_factor {
         crate::mission::validate::range(
             "limits.depth_rating_safety_factor",
@@ -60,6 +61,64 @@ pub fn validate(m: &Mission) -> Result<(), FieldError> {
         if let Err(e) = inventory::space(inv, &stock, &m.search) {
             return Err(err("inventory", "(as listed)", e.to_string()));
         }
+    }
+    Ok(())
+}
+
+/// The first repeat in `labels`: its index and the index of the entry it repeats.
+fn repeated<'a>(labels: impl Iterator<Item = &'a str>) -> Option<(usize, usize)> {
+    let mut seen: std::collections::HashMap<&str, usize> = std::collections::HashMap::new();
+    for (i, label) in labels.enumerate() {
+        if let Some(&first) = seen.get(label) {
+            return Some((i, first));
+        }
+        seen.insert(label, i);
+    }
+    None
+}
+
+/// Refuses two components, two weights or two plates of one name: their loading lines and
+/// messages could not be told apart. An unnamed weight or plate goes by its label
+/// (`25 kg weight`), so two unnamed kinds of one size are a repeat too.
+fn unique_names(m: &Mission) -> Result<(), FieldError> {
+    let names: Vec<String> = m
+        .components
+        .iter()
+        .map(|c| c.name.trim().to_string())
+        .collect();
+    if let Some((i, first)) = repeated(names.iter().map(String::as_str)) {
+        return Err(err(
+            &format!("component[{i}].name"),
+            crate::input::echo(&names[i]),
+            format!("component[{first}] has this name already: give each component its own name"),
+        ));
+    }
+    let Some(inv) = &m.inventory else {
+        return Ok(());
+    };
+    let weights: Vec<String> = inv.weights.iter().map(|w| w.label()).collect();
+    if let Some((i, first)) = repeated(weights.iter().map(String::as_str)) {
+        return Err(err(
+            &format!("inventory.weight[{i}].name"),
+            crate::input::echo(&weights[i]),
+            format!(
+                "inventory.weight[{first}] is {} already: list each kind once (add up the counts) \
+                 or name them apart",
+                crate::input::echo(&weights[first])
+            ),
+        ));
+    }
+    let plates: Vec<String> = inv.plates.iter().map(|p| p.label()).collect();
+    if let Some((i, first)) = repeated(plates.iter().map(String::as_str)) {
+        return Err(err(
+            &format!("inventory.plate[{i}].name"),
+            crate::input::echo(&plates[i]),
+            format!(
+                "inventory.plate[{first}] is {} already: list each kind once (add up the counts) \
+                 or name them apart",
+                crate::input::echo(&plates[first])
+            ),
+        ));
     }
     Ok(())
 }
@@ -205,9 +264,6 @@ pub fn text_block(d: &DesignDeck) -> Vec<String> {
         out.push(String::new());
         out.push("Loading list".to_string());
         out.extend(loading_lines(lines));
-    }
-    if let Some(why) = &d.not_buildable {
-        out.push(format!("warning: {why}"));
     }
     out
 }

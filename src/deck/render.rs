@@ -84,13 +84,20 @@ pub fn text(c: &Cruise, inventory: &super::inventory::Inventory) -> String {
         "checks"
     );
     for (i, s) in c.stations.iter().enumerate() {
-        let (n, b, a) = s.design.map_or((crate::format::MISSING.into(), crate::format::MISSING.into(), crate::format::MISSING.into()), |d| {
+        let (n, b, a) = s.design.map_or(
             (
-                d.spheres.to_string(),
-                format!("{:.1}", d.ballast_kg),
-                format!("{:.2}", d.plate_area_m2),
-            )
-        });
+                crate::format::MISSING.into(),
+                crate::format::MISSING.into(),
+                crate::format::MISSING.into(),
+            ),
+            |d| {
+                (
+                    d.spheres.to_string(),
+                    format!("{:.1}", d.ballast_kg),
+                    format!("{:.2}", d.plate_area_m2),
+                )
+            },
+        );
         let checks = if s.design.is_none() {
             "—"
         } else if s.all_checks_pass {
@@ -376,8 +383,14 @@ pub fn html(c: &Cruise, sheets: &[String]) -> String {
             escape_html(&s.name),
             s.depth_m,
             d.map_or(crate::format::MISSING.into(), |d| d.spheres.to_string()),
-            d.map_or(crate::format::MISSING.into(), |d| format!("{:.1}", d.ballast_kg)),
-            d.map_or(crate::format::MISSING.into(), |d| format!("{:.2}", d.plate_area_m2)),
+            d.map_or(crate::format::MISSING.into(), |d| format!(
+                "{:.1}",
+                d.ballast_kg
+            )),
+            d.map_or(crate::format::MISSING.into(), |d| format!(
+                "{:.2}",
+                d.plate_area_m2
+            )),
             h(s.descent_time_h),
             h(s.bottom_time_h),
             h(s.ascent_time_h),

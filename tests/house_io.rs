@@ -1,0 +1,326 @@
+//! One way in, one way out, one voice: every input read through the bounded reader, every
+//! output through one writer, every diagnostic `lander: error|warning|hint: …` on standard
+//! error, with echoed input escaped.
+
+mod common;
+use common::run;
+
+use std::path::Path;
+
+const DECK: &str = "missions/western-pacific-2021-deck.toml";
+const STATIONS: &str = "assets/cruise/western-pacific-2021-stations.csv";
+
+/// Every line of standard error is one of the program's message forms.
+fn one_voice(err: &str) {
+    for l in err.lines() {
+        assert!(
+            l.starts_with("lander: ") || l.starts_with("  "),
+            "not a lander message: {l:?}\n{err}"
+        );
+    }
+    assert!(
+        !err.chars().any(|c| c.is_control() && c != '\n'),
+        "raw control characters: {err:?}"
+    );
+}
+
+#[test]
+fn endless_inputs_are_refused_by_every_command() {
+    let cases: Vec<Vec<&str>> = vec![
+        vec!["ctd", "/dev/zero"],
+        vec!["cruise", "/dev/zero", DECK],
+        vec!["import-track", "/dev/zero", "--out", "/dev/null"],
+    ];
+    for args in cases {
+        let (code, out, err) = run(&args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(out.is_empty(), "{args:?}: {out}");
+        assert!(
+            err.starts_with("lander: error: /dev/zero: is larger than"),
+            "{args:?}: {err}"
+        );
+        one_voice(&err);
+    }
+}
+
+#[test]
+fn a_missing_argument_is_named() {
+    for (args, name) in [
+        (vec!["sweep"], "--x <X>"),
+        (vec!["completions"], "<SHELL>"),
+        (vec!["live"], "--udp"),
+        (vec!["cruise"], "<STATIONS.csv>"),
+        (vec!["migrate"], "<FILE>"),
+        (vec!["ctd"], "<FILE.cnv>"),
+        (vec!["import-track"], "--out <LOG.csv>"),
+    ] {
+        let (code, _, err) = run(&args);
+        assert_eq!(code, 2, "{args:?}");
+        let command = format!("lander {}", args[0]);
+        assert!(
+            err.starts_with(&format!("lander: error: {command}: missing the required")),
+            "{err}"
+        );
+        assert!(err.contains(name), "{args:?}: {err}");
+        assert!(err.contains(&format!("(see {command} --help)")), "{err}");
+    }
+}
+
+#[test]
+fn warnings_go_to_standard_error_and_into_json() {
+    for command in ["check", "simulate"] {
+        let (code, out, err) = run(&[command, "--plate", "1.5"]);
+        assert!(code == 0 || code == 1, "{err}");
+        assert!(!out.contains("warning"), "{command}: {out}");
+        assert!(
+            err.contains("lander: warning: plate area 1.5 m² is outside"),
+            "{command}: {err}"
+        );
+        one_voice(&err);
+        let (_, json, _) = run(&[command, "--plate", "1.5", "--format", "json"]);
+        let v: serde_json::Value = serde_json::from_str(&json).expect("json");
+        let warnings = v["warnings"].as_array().expect("warnings");
+        assert!(
+            warnings
+                .iter()
+                .any(|w| w.as_str().is_some_and(|w| w.contains("plate area 1.5 m²"))),
+            "{command}: {json}"
+        );
+    }
+}
+
+#[test]
+fn control_bytes_of_the_input_never_reach_the_terminal() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let cnv = dir.path().join("bad.cnv");
+    std::fs::write(&cnv, b"\x01\x1b[31mred\x07\n* NUL\x00inside 1\x002\n").expect("write");
+    let (code, _, err) = run(&["ctd", cnv.to_str().expect("utf8")]);
+    assert_eq!(code, 2);
+    assert!(err.contains("\\u{1b}[31mred\\u{7}"), "{err}");
+    one_voice(&err);
+    let csv = dir.path().join("st.csv");
+    std::fs::write(
+        &csv,
+        b"name,latitude,longitude,depth_m\nst\x1b[31m1,1\x002,3,3000\n",
+    )
+    .expect("write");
+    let (code, _, err) = run(&["cruise", csv.to_str().expect("utf8"), DECK]);
+    assert_eq!(code, 2);
+    assert!(err.contains("\\u{0}"), "{err}");
+    one_voice(&err);
+}
+
+#[test]
+fn written_files_are_reported_one_way() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let p = |name: &str| dir.path().join(name).display().to_string();
+    let cases: Vec<(Vec<String>, String)> = vec![
+        (
+            vec!["man".into(), "--out".into(), p("lander.1")],
+            p("lander.1"),
+        ),
+        (
+            vec![
+                "migrate".into(),
+                "missions/western-pacific-2021.toml".into(),
+                "--write".into(),
+                p("m2.toml"),
+            ],
+            p("m2.toml"),
+        ),
+        (
+            vec!["report".into(), "--out".into(), p("sheet.html")],
+            p("sheet.html"),
+        ),
+        (
+            vec!["simulate".into(), "--trace".into(), p("trace.csv")],
+            p("trace.csv"),
+        ),
+        (
+            vec![
+                "fit-plate".into(),
+                "tests/data/plate-factor-eq9.csv".into(),
+                "--write".into(),
+                p("fit.toml"),
+            ],
+            p("fit.toml"),
+        ),
+    ];
+    for (args, path) in cases {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let (code, out, err) = run(&args);
+        assert_eq!(code, 0, "{args:?}: {err}");
+        assert!(
+            err.lines().any(|l| l == format!("lander: wrote {path}")),
+            "{args:?}: {err}"
+        );
+        assert!(!out.to_lowercase().contains("wrote"), "{args:?}: {out}");
+        assert!(Path::new(&path).exists());
+        one_voice(&err);
+    }
+}
+
+#[test]
+fn buildable_csv_obeys_force_and_standard_output() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let ro = dir.path().join("ro.csv");
+    std::fs::write(&ro, "old").expect("write");
+    let mut perms = std::fs::metadata(&ro).expect("meta").permissions();
+    perms.set_readonly(true);
+    std::fs::set_permissions(&ro, perms).expect("chmod");
+    let ro_s = ro.to_str().expect("utf8");
+    let base = [
+        "optimize",
+        DECK,
+        "--buildable",
+        "--evaluations",
+        "600",
+        "--population",
+        "20",
+    ];
+    let mut args = base.to_vec();
+    args.extend(["--out", ro_s]);
+    let (code, _, err) = run(&args);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("read-only") && err.contains("--force"),
+        "{err}"
+    );
+    args.push("--force");
+    let (code, _, err) = run(&args);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        std::fs::read_to_string(&ro)
+            .expect("read")
+            .starts_with("spheres,ballast_kg"),
+        "forced"
+    );
+    let mut args = base.to_vec();
+    args.extend(["--out", "-"]);
+    let (code, out, err) = run(&args);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.starts_with("spheres,ballast_kg,"), "{out}");
+    let mut rows = csv::Reader::from_reader(out.as_bytes());
+    let width = rows.headers().expect("header").len();
+    for r in rows.records() {
+        assert_eq!(
+            r.expect("a CSV row").len(),
+            width,
+            "only CSV on stdout: {out}"
+        );
+    }
+    assert!(!err.is_empty(), "the summary goes to standard error");
+}
+
+/// A deck mission whose text is edited by `edit`, written into `dir`.
+fn deck_with(dir: &Path, edit: impl Fn(&str) -> String) -> String {
+    let text = std::fs::read_to_string(DECK).expect("deck");
+    let path = dir.join("m.toml");
+    std::fs::write(&path, edit(&text)).expect("write");
+    path.display().to_string()
+}
+
+#[test]
+fn repeated_names_are_refused_with_their_line() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let m = deck_with(dir.path(), |t| {
+        t.replace(
+            "name = \"steel weight stack\"",
+            "name = \"glass sphere NMS-FS-6700-17RO\"",
+        )
+    });
+    let (code, _, err) = run(&["check", &m]);
+    assert_eq!(code, 2, "{err}");
+    let text = std::fs::read_to_string(&m).expect("read");
+    let line = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| l.starts_with("name = \"glass sphere NMS-FS-6700-17RO\""))
+        .nth(1)
+        .map(|(i, _)| i + 1)
+        .expect("two");
+    assert!(
+        err.starts_with(&format!("lander: error: {m}:{line}:"))
+            && err.contains("component[2].name"),
+        "{err}"
+    );
+    assert!(err.contains("component[1] has this name already"), "{err}");
+
+    let m = deck_with(dir.path(), |t| {
+        t.replace(
+            "name = \"5 kg steel weight\"",
+            "name = \"25 kg steel weight\"",
+        )
+    });
+    let (code, _, err) = run(&["check", &m]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("inventory.weight[1].name"), "{err}");
+    assert!(err.contains(&format!("lander: error: {m}:")), "{err}");
+}
+
+#[test]
+fn gravity_out_of_range_names_its_line_and_column() {
+    let dir = tempfile::tempdir().expect("tmp");
+    for mission in std::fs::read_dir("missions").expect("missions") {
+        let mission = mission.expect("entry").path();
+        let text = std::fs::read_to_string(&mission).expect("read");
+        let bad = text.replace("gravity_m_s2 = 9.8", "gravity_m_s2 = 0");
+        assert_ne!(bad, text, "{}", mission.display());
+        let path = dir.path().join("g.toml");
+        std::fs::write(&path, bad).expect("write");
+        let shown = path.display().to_string();
+        let (code, _, err) = run(&["check", &shown]);
+        assert_eq!(code, 2);
+        let prefix = format!("lander: error: {shown}:");
+        let rest = err.strip_prefix(&prefix).unwrap_or_else(|| panic!("{err}"));
+        let mut parts = rest.splitn(3, ':');
+        let line: usize = parts.next().and_then(|l| l.parse().ok()).expect("line");
+        let column: usize = parts.next().and_then(|c| c.parse().ok()).expect("column");
+        assert!(line > 1 && column > 1, "{err}");
+        assert!(err.contains("environment.gravity_m_s2 = 0"), "{err}");
+    }
+}
+
+#[test]
+fn cruise_html_goes_through_the_writer() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let out = dir.path().join("cruise.html");
+    let out_s = out.to_str().expect("utf8");
+    let (code, stdout, err) = run(&[
+        "cruise",
+        STATIONS,
+        DECK,
+        "--monte-carlo",
+        "0",
+        "--out",
+        out_s,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains(&format!("lander: wrote {out_s}")), "{err}");
+    assert!(!stdout.contains("wrote"));
+    let mut perms = std::fs::metadata(&out).expect("meta").permissions();
+    perms.set_readonly(true);
+    std::fs::set_permissions(&out, perms).expect("chmod");
+    let (code, _, err) = run(&[
+        "cruise",
+        STATIONS,
+        DECK,
+        "--monte-carlo",
+        "0",
+        "--out",
+        out_s,
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--force"), "{err}");
+    let (code, _, err) = run(&[
+        "cruise",
+        STATIONS,
+        DECK,
+        "--monte-carlo",
+        "0",
+        "--out",
+        out_s,
+        "--force",
+    ]);
+    assert_eq!(code, 0, "{err}");
+}
