@@ -17,6 +17,7 @@ pub mod montecarlo;
 pub mod optimize;
 pub mod physics;
 pub mod plan;
+pub mod rebase;
 pub mod report;
 pub mod signals;
 pub mod sweep;

@@ -324,3 +324,89 @@ fn cruise_html_goes_through_the_writer() {
     ]);
     assert_eq!(code, 0, "{err}");
 }
+
+#[test]
+fn help_lists_the_commands_as_a_dive_goes() {
+    let (code, out, _) = run(&["--help"]);
+    assert_eq!(code, 0);
+    let names: Vec<&str> = out
+        .lines()
+        .skip_while(|l| !l.starts_with("Commands:"))
+        .skip(1)
+        .take_while(|l| l.starts_with("  "))
+        .filter_map(|l| l.split_whitespace().next())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "tui",
+            "simulate",
+            "check",
+            "sweep",
+            "optimize",
+            "report",
+            "ctd",
+            "live",
+            "import-track",
+            "compare",
+            "calibrate",
+            "fit-drag",
+            "fit-plate",
+            "fit-added-mass",
+            "cruise",
+            "migrate",
+            "completions",
+            "man",
+            "help"
+        ]
+    );
+    let calibrate = out
+        .lines()
+        .find(|l| l.trim_start().starts_with("calibrate "))
+        .expect("calibrate");
+    assert!(
+        calibrate.contains("weight trim") && !calibrate.contains("optionally"),
+        "{calibrate}"
+    );
+}
+
+#[test]
+fn a_copy_written_elsewhere_keeps_its_dive_logs() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let other = dir.path().join("other");
+    std::fs::create_dir(&other).expect("dir");
+    let x = other.join("x.toml");
+    let x_s = x.to_str().expect("utf8");
+    let m = "missions/western-pacific-2021.toml";
+    let writes: Vec<Vec<&str>> = vec![
+        vec![
+            "ctd",
+            "tests/data/ctd/north-pacific-small.cnv",
+            "--mission",
+            m,
+            "--write",
+            x_s,
+        ],
+        vec!["migrate", m, "--write", x_s],
+        vec!["calibrate", m, "--write", x_s],
+        vec![
+            "fit-plate",
+            "tests/data/plate-factor-eq9.csv",
+            "--mission",
+            m,
+            "--write",
+            x_s,
+        ],
+    ];
+    for args in writes {
+        let _ = std::fs::remove_file(&x);
+        let (code, _, err) = run(&args);
+        assert_eq!(code, 0, "{args:?}: {err}");
+        assert!(!err.contains("do not resolve"), "{args:?}: {err}");
+        let (code, out, err) = run(&["compare", x_s]);
+        assert_eq!(code, 0, "{args:?}: compare the copy: {err}");
+        assert!(out.contains("sea-trial-2021.csv"), "{out}");
+        let text = std::fs::read_to_string(&x).expect("read");
+        assert!(text.contains("\"../../"), "{args:?}: {text}");
+    }
+}

@@ -535,10 +535,11 @@ pub fn run(args: &CalibrateArgs) -> Result<ExitCode, CliError> {
     let mut to_stderr = false;
     let written = match &args.write {
         Some(path) => {
-            if super::output::write_out("--write", path, p.text.as_bytes(), args.force)? {
+            let text = super::output::mission_for(&p.text, &p.resolved.source, path);
+            if super::output::write_out("--write", path, text.as_bytes(), args.force)? {
                 to_stderr = true;
             } else {
-                warn_if_logs_do_not_resolve(path, &p.text);
+                warn_if_logs_do_not_resolve(path, &text);
             }
             Some(path.display().to_string())
         }

@@ -371,8 +371,10 @@ fn write_mission(a: &CtdArgs, r: &Read, out: &Path) -> Result<(), CliError> {
         .map(|c| c.as_os_str().to_string_lossy().into_owned())
         .collect::<Vec<_>>()
         .join("/");
-    let text = cast_mission_text(&source.text, &source.display_name(), &rel, r)
-        .map_err(CliError::Usage)?;
+    // The base mission's dive logs follow the copy; the cast's path is made relative to `out`.
+    let base = super::output::mission_for(&source.text, &source, out);
+    let text =
+        cast_mission_text(&base, &source.display_name(), &rel, r).map_err(CliError::Usage)?;
     let shown = out.display().to_string();
     let cast_bytes = crate::fsutil::read_limited(&a.file)
         .map_err(|e| CliError::Usage(format!("{}: {e}", a.file.display())))?;

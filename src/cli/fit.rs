@@ -173,6 +173,7 @@ fn write_mission(args: &FitArgs, out: &Path, edits: &[save::Edit]) -> Result<Str
     let shown = out.display().to_string();
     let text =
         save::apply(&source.text, edits, &shown).map_err(|e| CliError::Usage(e.to_string()))?;
+    let text = super::output::mission_for(&text, &source, out);
     mission::parse(&text, &shown).map_err(|e| {
         CliError::Usage(format!(
             "the fitted coefficients do not make a valid mission: {e}"

@@ -32,6 +32,7 @@ pub fn run(args: &MigrateArgs) -> Result<ExitCode, CliError> {
     mission::parse(&text, &format!("{name} (migrated)"))?;
     match &args.write {
         Some(out) => {
+            let text = super::output::mission_for(&text, &source, out);
             super::output::write_out("--write", out, text.as_bytes(), args.force)?;
         }
         None => print(&text),

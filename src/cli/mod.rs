@@ -65,18 +65,34 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    // Listed as a dive goes: plan it, at sea, after the dive, the deck, tooling.
+    /// Open the deck-side planner, a terminal UI: edit the design, see the descent and the
+    /// checks, pick from the Pareto set, save.
+    Tui(tui::TuiArgs),
     /// Assess a design and simulate its descent from rest to the seabed.
     Simulate(simulate::SimulateArgs),
     /// Print the constraint checks; exit 0 if all pass, 1 if any fails, 2 on bad input.
     Check(check::CheckArgs),
     /// Map descent time and subsidence over two design variables (paper Figures 5 and 6).
     Sweep(sweep::SweepArgs),
-    /// Open the deck-side planner, a terminal UI: edit the design, see the descent and the
-    /// checks, pick from the Pareto set, save.
-    Tui(tui::TuiArgs),
+    /// Compute the Pareto set of descent time against subsidence (NSGA-II) and measure it
+    /// against the exact front; exit 1 if no design is feasible, 2 on bad input.
+    Optimize(optimize::OptimizeArgs),
+    /// Write the pre-dive sheet: predictions with uncertainty, checks, ascent, drift, the
+    /// descent plot and the deck crew's checklist (HTML or Markdown).
+    Report(report::ReportArgs),
+    /// Read a CTD cast (Sea-Bird .cnv): what was kept, and temperature, salinity and density
+    /// at standard depths; optionally write a mission that uses it.
+    Ctd(ctd::CtdArgs),
+    /// Follow the lander on the ship's USBL feed and re-predict its landing (live view, or
+    /// JSON Lines / text per fix).
+    Live(live::LiveArgs),
+    /// Turn a recorded USBL feed into a dive log (time_s,depth_m) with the live parser and filter.
+    ImportTrack(live::ImportTrackArgs),
     /// Compare the model's descent with a dive log: RMS and largest error, steady speed, landing.
     Compare(compare::CompareArgs),
-    /// Fit the drag scale (and optionally the added mass) to a dive log; write a calibrated mission.
+    /// Fit the model to dive logs and write a calibrated mission: the drag scale, the weight
+    /// trim, both (from dives at two or more net weights) or the drag scale and the added mass.
     Calibrate(calibrate::CalibrateArgs),
     /// Fit drag = quadratic·v|v| + linear·v to a velocity_m_s,force_n table (Eq. 6/7 form).
     FitDrag(fit::FitDragArgs),
@@ -84,29 +100,15 @@ pub enum Command {
     FitPlate(fit::FitArgs),
     /// Fit the added mass F_diff = M_A·a to an acceleration_m_s2,force_difference_n table (Table 3).
     FitAddedMass(fit::FitArgs),
-    /// Compute the Pareto set of descent time against subsidence (NSGA-II) and measure it
-    /// against the exact front; exit 1 if no design is feasible, 2 on bad input.
-    Optimize(optimize::OptimizeArgs),
-    /// Write the pre-dive sheet: predictions with uncertainty, checks, ascent, drift, the
-    /// descent plot and the deck crew's checklist (HTML or Markdown).
-    Report(report::ReportArgs),
-    /// Print a shell completion script (bash, zsh, fish, elvish, powershell).
-    Completions(completions::CompletionsArgs),
-    /// Print or write the manual page (roff) of lander or of one subcommand.
-    Man(man::ManArgs),
-    /// Read a CTD cast (Sea-Bird .cnv): what was kept, and temperature, salinity and density
-    /// at standard depths; optionally write a mission that uses it.
-    Ctd(ctd::CtdArgs),
     /// Plan a cruise of stations with what is on deck: a buildable design, its loading list,
     /// times, drift, checks and failure probabilities per station; the inventory used.
     Cruise(cruise::CruiseArgs),
     /// Rewrite a schema-1 mission as schema 2 (a buoyancy budget), keeping its comments.
     Migrate(migrate::MigrateArgs),
-    /// Follow the lander on the ship's USBL feed and re-predict its landing (live view, or
-    /// JSON Lines / text per fix).
-    Live(live::LiveArgs),
-    /// Turn a recorded USBL feed into a dive log (time_s,depth_m) with the live parser and filter.
-    ImportTrack(live::ImportTrackArgs),
+    /// Print a shell completion script (bash, zsh, fish, elvish, powershell).
+    Completions(completions::CompletionsArgs),
+    /// Print or write the manual page (roff) of lander or of one subcommand.
+    Man(man::ManArgs),
 }
 
 /// What `lander --version` prints after the name: the version and the model fingerprint of

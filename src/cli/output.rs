@@ -528,6 +528,25 @@ pub fn write_out(
     Ok(crate::fsutil::is_stdout(path))
 }
 
+/// The text of a mission read from `source`, to be written to `out`: its relative paths
+/// (`site.dive_logs`, `water.cast`) rewritten for `out`'s folder ([`crate::rebase::rebase`]), so
+/// a copy written elsewhere still finds its files. Unchanged for standard output and for the
+/// embedded default (its logs are built in).
+pub fn mission_for(
+    text: &str,
+    source: &crate::mission::load::Source,
+    out: &std::path::Path,
+) -> String {
+    match &source.path {
+        Some(from) if !crate::fsutil::is_stdout(out) => crate::rebase::rebase(
+            text,
+            &crate::rebase::folder_of(from),
+            &crate::rebase::folder_of(out),
+        ),
+        _ => text.to_string(),
+    }
+}
+
 /// Checks before any work that `path` given with `flag` can be written ([`write_out`]).
 pub fn check_out(flag: &str, path: &std::path::Path, force: bool) -> Result<(), super::CliError> {
     crate::fsutil::check_target(path, crate::fsutil::WriteOptions { force })

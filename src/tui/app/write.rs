@@ -46,7 +46,11 @@ impl App {
         }
         let base = self.source.text.clone();
         let old_folder = self.source.path.as_deref().and_then(Path::parent);
-        let moved_logs = !self.mission.site.dive_logs.is_empty() && old_folder != path.parent();
+        // From a file, the paths are rewritten for the new folder; the embedded default's logs
+        // are built in, and its copy names them relative to where it is saved.
+        let moved_logs = !self.mission.site.dive_logs.is_empty()
+            && self.source.path.is_none()
+            && old_folder != path.parent();
         match self.write_mission(&path, &base) {
             Ok(()) => {
                 self.mode = Mode::Normal;
@@ -246,6 +250,15 @@ impl App {
         let shown = path.display().to_string();
         let edits = save::design_edits(&self.mission.design, self.mission.site.depth_m);
         let text = save::apply(base, &edits, &shown).map_err(|e| e.to_string())?;
+        // A copy in another folder keeps finding its dive logs and cast.
+        let text = match &self.source.path {
+            Some(from) => crate::rebase::rebase(
+                &text,
+                &crate::rebase::folder_of(from),
+                &crate::rebase::folder_of(path),
+            ),
+            None => text,
+        };
         write_atomic(path, text.as_bytes())?;
         self.source = Source {
             path: Some(path.to_path_buf()),
