@@ -127,164 +127,29 @@ pub struct LogError {
     pub message: String,
 }
 
-/// Parses a dive log from CSV `text`; `file` names it in errors.
+/// Parses a dive log from CSV `text` ([`crate::input::csv_rows`]); `file` names it in errors.
 pub fn parse(text: &str, file: &str) -> Result<DiveLog, LogError> {
     let fail = |line: Option<usize>, message: String| LogError {
         file: file.to_string(),
         line,
         message,
     };
-    let text = crate::input::csv_text(text, "dive log").map_err(|m| fail(None, m))?;
-    let mut dive = DiveInfo::default();
-    let mut dive_line: Option<usize> = None;
-    for (i, l) in text.lines().enumerate() {
-        let l = l.trim().trim_start_matches('\u{feff}');
-        if l.is_empty() {
-            continue;
-        }
-        let Some(comment) = l.strip_prefix('#') else {
-            break; // the header: a dive line must come before it
-        };
-        if let Some(body) = comment.trim().strip_prefix(DIVE_LINE_PREFIX) {
-            if let Some(first) = dive_line {
-                return Err(fail(
-                    Some(i + 1),
-                    format!("a second dive line (the first is line {first}): give one"),
-                ));
-            }
-            dive = parse_dive_line(body).map_err(|m| fail(Some(i + 1), m))?;
-            dive_line = Some(i + 1);
-        }
-    }
-    let mut rows = text
-        .lines()
-        .enumerate()
-        .map(|(i, l)| (i + 1, l.trim()))
-        .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
-    let (header_line, header) = rows.next().ok_or_else(|| {
+    let rows = crate::input::csv_rows(text, "dive log").map_err(|(l, m)| fail(l, m))?;
+    let dive = dive_info(text).map_err(|(l, m)| fail(Some(l), m))?;
+    let mut rows = rows.into_iter();
+    let header = rows.next().ok_or_else(|| {
         fail(
             None,
             "no header: expected `time_min,depth_m` or `time_s,depth_m`".into(),
         )
     })?;
-    let echo = crate::input::echo;
-    let columns: Vec<&str> = header.split(',').map(str::trim).collect();
-    if let Some((i, c)) = columns
-        .iter()
-        .enumerate()
-        .find(|(i, c)| columns[..*i].contains(c))
-    {
-        return Err(fail(
-            Some(header_line),
-            format!("column {} `{}` appears twice", i + 1, echo(c)),
-        ));
-    }
-    if columns.contains(&"time_min") && columns.contains(&"time_s") {
-        return Err(fail(
-            Some(header_line),
-            "both `time_min` and `time_s`: declare one time column".into(),
-        ));
-    }
-    let mut time_col = None;
-    let mut depth_col = None;
-    let mut scale_s = 1.0;
-    for (i, c) in columns.iter().enumerate() {
-        match *c {
-            "time_min" => {
-                time_col = Some(i);
-                scale_s = 60.0;
-            }
-            "time_s" => time_col = Some(i),
-            "depth_m" => depth_col = Some(i),
-            other if other.starts_with("time") => {
-                return Err(fail(
-                    Some(header_line),
-                    format!(
-                        "column `{}`: the time unit must be declared as `time_min` or `time_s`",
-                        echo(other)
-                    ),
-                ));
-            }
-            other => {
-                return Err(fail(
-                    Some(header_line),
-                    format!(
-                        "unknown column `{}`: allowed columns are time_min or time_s, and depth_m",
-                        echo(other)
-                    ),
-                ));
-            }
-        }
-    }
-    let time_col = time_col.ok_or_else(|| {
-        fail(
-            Some(header_line),
-            "no time column: add `time_min` or `time_s` (the unit must be declared)".into(),
-        )
-    })?;
-    let depth_col =
-        depth_col.ok_or_else(|| fail(Some(header_line), "no `depth_m` column".into()))?;
+    let columns = Columns::of(&header.fields).map_err(|m| fail(Some(header.line), m))?;
     let mut points: Vec<LogPoint> = Vec::new();
-    for (line, row) in rows {
-        let cells: Vec<&str> = row.split(',').map(str::trim).collect();
-        if cells.len() != columns.len() {
-            return Err(fail(
-                Some(line),
-                format!("{} fields, the header has {}", cells.len(), columns.len()),
-            ));
-        }
-        let number = |col: usize, name: &str| -> Result<f64, LogError> {
-            cells[col]
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| {
-                    fail(
-                        Some(line),
-                        format!("{name} = `{}` is not a finite number", echo(cells[col])),
-                    )
-                })
-        };
-        let t = number(time_col, columns[time_col])?;
-        let depth_m = number(depth_col, "depth_m")?;
-        let fmt = crate::mission::validate::fmt_value;
-        let t_s = t * scale_s;
-        if !(0.0..=MAX_TIME_S).contains(&t_s) {
-            return Err(fail(
-                Some(line),
-                format!(
-                    "{} = {}: must be from 0 to {} ({} h)",
-                    columns[time_col],
-                    fmt(t),
-                    fmt(MAX_TIME_S / scale_s),
-                    fmt(MAX_TIME_S / 3600.0)
-                ),
-            ));
-        }
-        if !(0.0..=crate::mission::validate::MAX_DEPTH_M).contains(&depth_m) {
-            return Err(fail(
-                Some(line),
-                format!(
-                    "depth_m = {}: must be from 0 to {} m (depth is positive down)",
-                    fmt(depth_m),
-                    fmt(crate::mission::validate::MAX_DEPTH_M)
-                ),
-            ));
-        }
-        if let Some(prev) = points.last()
-            && t_s <= prev.t_s
-        {
-            return Err(fail(
-                Some(line),
-                format!(
-                    "{} = {}: times must increase (previous row is {})",
-                    columns[time_col],
-                    fmt(t),
-                    fmt(prev.t_s / scale_s)
-                ),
-            ));
-        }
-        points.push(LogPoint { t_s, depth_m });
+    for row in rows {
+        let p = columns
+            .point(&row.fields, points.last())
+            .map_err(|m| fail(Some(row.line), m))?;
+        points.push(p);
     }
     if points.len() < MIN_POINTS {
         return Err(fail(
@@ -297,6 +162,141 @@ pub fn parse(text: &str, file: &str) -> Result<DiveLog, LogError> {
         points,
         dive,
     })
+}
+
+/// What the log's `# dive:` comment line (before the header) says; at most one such line. An
+/// error is its line and what is wrong.
+fn dive_info(text: &str) -> Result<DiveInfo, (usize, String)> {
+    let mut dive = DiveInfo::default();
+    let mut dive_line: Option<usize> = None;
+    for (line, comment) in crate::input::leading_comments(text) {
+        let Some(body) = comment.strip_prefix(DIVE_LINE_PREFIX) else {
+            continue;
+        };
+        if let Some(first) = dive_line {
+            return Err((
+                line,
+                format!("a second dive line (the first is line {first}): give one"),
+            ));
+        }
+        dive = parse_dive_line(body).map_err(|m| (line, m))?;
+        dive_line = Some(line);
+    }
+    Ok(dive)
+}
+
+/// The columns of a log's header: where time and depth are, and the time unit.
+struct Columns {
+    /// The header's names, trimmed.
+    names: Vec<String>,
+    /// Index of the time column.
+    time: usize,
+    /// Index of `depth_m`.
+    depth: usize,
+    /// Seconds per unit of the time column (60 for `time_min`).
+    scale_s: f64,
+}
+
+impl Columns {
+    /// Reads the header: `time_min` or `time_s`, and `depth_m`, each once, nothing else.
+    fn of(names: &[String]) -> Result<Columns, String> {
+        let echo = crate::input::echo;
+        if let Some((i, c)) = names
+            .iter()
+            .enumerate()
+            .find(|(i, c)| names[..*i].contains(c))
+        {
+            return Err(format!("column {} `{}` appears twice", i + 1, echo(c)));
+        }
+        let has = |n: &str| names.iter().any(|c| c == n);
+        if has("time_min") && has("time_s") {
+            return Err("both `time_min` and `time_s`: declare one time column".into());
+        }
+        let (mut time, mut depth, mut scale_s) = (None, None, 1.0);
+        for (i, c) in names.iter().enumerate() {
+            match c.as_str() {
+                "time_min" => {
+                    time = Some(i);
+                    scale_s = 60.0;
+                }
+                "time_s" => time = Some(i),
+                "depth_m" => depth = Some(i),
+                other if other.starts_with("time") => {
+                    return Err(format!(
+                        "column `{}`: the time unit must be declared as `time_min` or `time_s`",
+                        echo(other)
+                    ));
+                }
+                other => {
+                    return Err(format!(
+                        "unknown column `{}`: allowed columns are time_min or time_s, and depth_m",
+                        echo(other)
+                    ));
+                }
+            }
+        }
+        let time = time.ok_or_else(|| {
+            "no time column: add `time_min` or `time_s` (the unit must be declared)".to_string()
+        })?;
+        let depth = depth.ok_or_else(|| "no `depth_m` column".to_string())?;
+        Ok(Columns {
+            names: names.to_vec(),
+            time,
+            depth,
+            scale_s,
+        })
+    }
+
+    /// One fix from a row's fields: finite numbers, time within [`MAX_TIME_S`] and after the
+    /// `previous` fix, depth within the deepest sea.
+    fn point(&self, cells: &[String], previous: Option<&LogPoint>) -> Result<LogPoint, String> {
+        let echo = crate::input::echo;
+        let fmt = crate::mission::validate::fmt_value;
+        if cells.len() != self.names.len() {
+            return Err(format!(
+                "{} fields, the header has {}",
+                cells.len(),
+                self.names.len()
+            ));
+        }
+        let number = |col: usize, name: &str| -> Result<f64, String> {
+            cells[col]
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| format!("{name} = `{}` is not a finite number", echo(&cells[col])))
+        };
+        let time_name = &self.names[self.time];
+        let t = number(self.time, time_name)?;
+        let depth_m = number(self.depth, "depth_m")?;
+        let t_s = t * self.scale_s;
+        if !(0.0..=MAX_TIME_S).contains(&t_s) {
+            return Err(format!(
+                "{time_name} = {}: must be from 0 to {} ({} h)",
+                fmt(t),
+                fmt(MAX_TIME_S / self.scale_s),
+                fmt(MAX_TIME_S / 3600.0)
+            ));
+        }
+        let max_depth_m = crate::mission::validate::MAX_DEPTH_M;
+        if !(0.0..=max_depth_m).contains(&depth_m) {
+            return Err(format!(
+                "depth_m = {}: must be from 0 to {} m (depth is positive down)",
+                fmt(depth_m),
+                fmt(max_depth_m)
+            ));
+        }
+        if let Some(prev) = previous
+            && t_s <= prev.t_s
+        {
+            return Err(format!(
+                "{time_name} = {}: times must increase (previous row is {})",
+                fmt(t),
+                fmt(prev.t_s / self.scale_s)
+            ));
+        }
+        Ok(LogPoint { t_s, depth_m })
+    }
 }
 
 /// Reads the logs a mission names: paths relative to the mission file's folder, or, for the

@@ -410,3 +410,25 @@ fn a_copy_written_elsewhere_keeps_its_dive_logs() {
         assert!(text.contains("\"../../"), "{args:?}: {text}");
     }
 }
+
+#[test]
+fn csv_is_read_one_way_with_quotes_and_line_numbers() {
+    let log =
+        "# dive: spheres = 5\n\"time_s\",\"depth_m\"\n\n# a note\n\"0\",\"0\"\n60, 45\n120,90\n";
+    let l = lander::divelog::parse(log, "q.csv").expect("quoted fields read");
+    assert_eq!(l.points.len(), 3);
+    assert_eq!(l.dive.spheres, Some(5));
+    let bad = "time_s,depth_m\n# a note\n\n0,0\n60,\"4,5\"\n";
+    let e = lander::divelog::parse(bad, "q.csv").expect_err("a quoted comma is one field");
+    assert_eq!(e.line, Some(5), "{e}");
+    assert!(e.message.contains("`4,5` is not a finite number"), "{e}");
+    let table = "# plate factor\n\"plate_area_m2\",\"drag_factor\"\n0.8,1.2\n0.9,1.05\n1.0,1.0\n\"1.1\",1.04\n1.2,1.16\n";
+    lander::calibrate::coeffs::fit_plate(table, "t.csv").expect("quoted fields read");
+    let e = lander::calibrate::coeffs::fit_plate(
+        "plate_area_m2,drag_factor\n\n# c\n0.8,\"1,2\"\n",
+        "t.csv",
+    )
+    .expect_err("bad cell");
+    let e = e.to_string();
+    assert!(e.starts_with("t.csv:4:"), "{e}");
+}

@@ -85,18 +85,15 @@ pub fn parse_table(text: &str, file: &str, columns: &[&str]) -> Result<Vec<Vec<f
         line,
         message,
     };
-    let text = crate::input::csv_text(text, "table").map_err(|m| fail(None, m))?;
+    let rows = crate::input::csv_rows(text, "table").map_err(|(l, m)| fail(l, m))?;
     let echo = crate::input::echo;
     let expected = columns.join(",");
-    let mut rows = text
-        .lines()
-        .enumerate()
-        .map(|(i, l)| (i + 1, l.trim()))
-        .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
-    let (header_line, header) = rows
+    let mut rows = rows.into_iter();
+    let header = rows
         .next()
         .ok_or_else(|| fail(None, format!("no header: expected `{expected}`")))?;
-    let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    let header_line = header.line;
+    let names: Vec<&str> = header.fields.iter().map(String::as_str).collect();
     let mut order = Vec::with_capacity(columns.len());
     for (i, n) in names.iter().enumerate() {
         if !columns.contains(n) {
@@ -126,8 +123,9 @@ pub fn parse_table(text: &str, file: &str, columns: &[&str]) -> Result<Vec<Vec<f
         order.push(at);
     }
     let mut out = Vec::new();
-    for (line, row) in rows {
-        let cells: Vec<&str> = row.split(',').map(str::trim).collect();
+    for row in rows {
+        let line = row.line;
+        let cells: Vec<&str> = row.fields.iter().map(String::as_str).collect();
         if cells.len() != names.len() {
             return Err(fail(
                 Some(line),
