@@ -101,7 +101,7 @@ fn control_bytes_of_the_input_never_reach_the_terminal() {
     let csv = dir.path().join("st.csv");
     std::fs::write(
         &csv,
-        b"name,latitude,longitude,depth_m\nst\x1b[31m1,1\x002,3,3000\n",
+        b"name,latitude,longitude,depth_m\nst1,1\x002,3,3000\n",
     )
     .expect("write");
     let (code, _, err) = run(&["cruise", csv.to_str().expect("utf8"), DECK]);
@@ -431,4 +431,48 @@ fn csv_is_read_one_way_with_quotes_and_line_numbers() {
     .expect_err("bad cell");
     let e = e.to_string();
     assert!(e.starts_with("t.csv:4:"), "{e}");
+}
+
+#[test]
+fn names_with_control_characters_are_refused_before_they_are_shown() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let text = std::fs::read_to_string("missions/western-pacific-2021.toml").expect("read");
+    let bad = text.replacen(
+        "name = \"Western Pacific 2021\"",
+        "name = \"W\\u001b[31mP\"",
+        1,
+    );
+    assert_ne!(bad, text);
+    let m = dir.path().join("n.toml");
+    std::fs::write(&m, bad).expect("write");
+    let m_s = m.to_str().expect("utf8");
+    let (code, out, err) = run(&["check", m_s]);
+    assert_eq!(code, 2, "{out}{err}");
+    assert!(out.is_empty());
+    assert!(
+        err.starts_with(&format!("lander: error: {m_s}:10:")),
+        "{err}"
+    );
+    assert!(err.contains("printable"), "{err}");
+    one_voice(&err);
+    let csv = dir.path().join("st.csv");
+    std::fs::write(
+        &csv,
+        b"name,latitude,longitude,depth_m\nst\x1b[31m1,16.9,134.8,3000\n",
+    )
+    .expect("write");
+    let (code, out, err) = run(&[
+        "cruise",
+        csv.to_str().expect("utf8"),
+        DECK,
+        "--monte-carlo",
+        "0",
+    ]);
+    assert_eq!(code, 2, "{out}");
+    assert!(!out.contains('\u{1b}'), "{out:?}");
+    assert!(
+        err.contains(":2: name") && err.contains("control characters"),
+        "{err}"
+    );
+    one_voice(&err);
 }

@@ -237,6 +237,15 @@ pub fn parse(text: &str, file: &str) -> Result<Vec<Station>, StationError> {
                 "is empty: every station needs a name".into(),
             ));
         }
+        if name.chars().any(char::is_control) {
+            // The name is shown in tables, sheets and the planner: no terminal control codes.
+            return Err(fail(
+                line,
+                &label(columns.name),
+                Some(&name),
+                "holds control characters: names are printable text".into(),
+            ));
+        }
         if let Some(first) = seen.get(&name) {
             return Err(fail(
                 line,

@@ -247,6 +247,7 @@ pub fn mission(m: &Mission) -> Result<(), FieldError> {
             ),
         ));
     }
+    printable_names(m)?;
     if m.name.trim().is_empty() {
         return Err(err("name", "\"\"", "must not be empty"));
     }
@@ -499,4 +500,37 @@ pub fn design_in_mission(prefix: &str, m: &Mission, d: &Design) -> Result<(), Fi
             ),
         ))
     }
+}
+/// Refuses a name holding control characters (an escape sequence, a bell): names are shown
+/// in every output, the planner and the sheet, where such bytes would drive the terminal.
+fn printable_names(m: &Mission) -> Result<(), FieldError> {
+    let mut names: Vec<(String, &str)> = vec![
+        ("name".to_string(), m.name.as_str()),
+        ("site.name".to_string(), m.site.name.as_str()),
+    ];
+    for (i, c) in m.components.iter().enumerate() {
+        names.push((format!("component[{i}].name"), c.name.as_str()));
+    }
+    if let Some(inv) = &m.inventory {
+        for (i, w) in inv.weights.iter().enumerate() {
+            if let Some(n) = &w.name {
+                names.push((format!("inventory.weight[{i}].name"), n.as_str()));
+            }
+        }
+        for (i, p) in inv.plates.iter().enumerate() {
+            if let Some(n) = &p.name {
+                names.push((format!("inventory.plate[{i}].name"), n.as_str()));
+            }
+        }
+    }
+    for (key, name) in names {
+        if name.chars().any(char::is_control) {
+            return Err(err(
+                &key,
+                crate::input::echo(name),
+                "must be printable text (no control characters)",
+            ));
+        }
+    }
+    Ok(())
 }
