@@ -476,3 +476,19 @@ fn names_with_control_characters_are_refused_before_they_are_shown() {
     );
     one_voice(&err);
 }
+
+#[test]
+fn calibrate_json_carries_its_warning() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let out = dir.path().join("x.toml");
+    let out_s = out.to_str().expect("utf8");
+    // The embedded default's logs are built in: a copy on disk cannot find them.
+    let (code, json, err) = run(&["calibrate", "--write", out_s, "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&json).expect("json");
+    let w = v["warnings"].as_array().expect("warnings");
+    assert_eq!(w.len(), 1, "{json}");
+    let w = w[0].as_str().expect("text");
+    assert!(w.contains("do not resolve"), "{w}");
+    assert!(err.contains(&format!("lander: warning: {w}")), "{err}");
+}

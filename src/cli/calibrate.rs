@@ -194,6 +194,8 @@ pub struct CalibrateReport {
     pub condition_number: f64,
     /// The calibrated mission file written, if any.
     pub written: Option<String>,
+    /// Reasons for care (also printed on standard error).
+    pub warnings: Vec<String>,
 }
 
 fn report(p: &Prepared, written: Option<String>) -> CalibrateReport {
@@ -262,6 +264,7 @@ fn report(p: &Prepared, written: Option<String>) -> CalibrateReport {
         converged: true,
         condition_number: c.condition_number,
         written,
+        warnings: Vec::new(),
     }
 }
 
@@ -347,9 +350,8 @@ pub fn text(r: &CalibrateReport) -> String {
         opt(r.model_landing_after_min, 1),
         opt(r.observed_landing_min, 1)
     ));
-    match &r.written {
-        Some(_) => {}
-        None => line("Not written  (give --write OUT.toml to save the calibrated mission)".into()),
+    if r.written.is_none() {
+        line("Not written  (give --write OUT.toml to save the calibrated mission)".into());
     }
     out
 }
@@ -507,23 +509,24 @@ pub fn prepare(args: &CalibrateArgs) -> Result<Prepared, CliError> {
     })
 }
 
-/// The mission's `site.dive_logs` are relative to its folder; a calibrated copy written into
-/// another folder may no longer find them. Says so on standard error (the file is still valid).
-fn warn_if_logs_do_not_resolve(path: &std::path::Path, text: &str) {
+/// The mission's `site.dive_logs` are relative to its folder; a calibrated copy that cannot
+/// find them from its own (the embedded default's logs are built in) is still valid, but
+/// says so: the warning, if any.
+fn logs_do_not_resolve(path: &std::path::Path, text: &str) -> Option<String> {
     let shown = path.display().to_string();
-    let Ok(m) = crate::mission::parse(text, &shown) else {
-        return;
-    };
+    let m = crate::mission::parse(text, &shown).ok()?;
     let source = crate::mission::load::Source {
         path: Some(path.to_path_buf()),
         text: text.to_string(),
     };
-    if let Err(e) = crate::divelog::load_for_mission(&m, &source) {
-        crate::messages::warning(format!(
-            "{shown}: its site.dive_logs do not resolve from its folder ({e}); \
-             edit the paths or write it beside the original"
-        ));
-    }
+    crate::divelog::load_for_mission(&m, &source)
+        .err()
+        .map(|e| {
+            format!(
+                "{shown}: its site.dive_logs do not resolve from its folder ({e}); \
+                 edit the paths or write it beside the original"
+            )
+        })
 }
 
 /// Runs `calibrate`.
@@ -533,19 +536,22 @@ pub fn run(args: &CalibrateArgs) -> Result<ExitCode, CliError> {
     }
     let p = prepare(args)?;
     let mut to_stderr = false;
+    let mut warnings = Vec::new();
     let written = match &args.write {
         Some(path) => {
             let text = super::output::mission_for(&p.text, &p.resolved.source, path);
             if super::output::write_out("--write", path, text.as_bytes(), args.force)? {
                 to_stderr = true;
             } else {
-                warn_if_logs_do_not_resolve(path, &text);
+                warnings.extend(logs_do_not_resolve(path, &text));
             }
             Some(path.display().to_string())
         }
         None => None,
     };
-    let r = report(&p, written);
+    crate::messages::warnings(&warnings);
+    let mut r = report(&p, written);
+    r.warnings = warnings;
     let out = match args.format {
         TextJson::Text => text(&r),
         TextJson::Json => {
