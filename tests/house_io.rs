@@ -492,3 +492,33 @@ fn calibrate_json_carries_its_warning() {
     assert!(w.contains("do not resolve"), "{w}");
     assert!(err.contains(&format!("lander: warning: {w}")), "{err}");
 }
+
+#[test]
+fn a_mission_written_to_standard_output_is_alone_there() {
+    for args in [
+        vec![
+            "ctd",
+            "tests/data/ctd/north-pacific-small.cnv",
+            "--write",
+            "-",
+        ],
+        vec![
+            "fit-plate",
+            "tests/data/plate-factor-eq9.csv",
+            "--write",
+            "-",
+        ],
+        vec![
+            "migrate",
+            "missions/western-pacific-2021.toml",
+            "--write",
+            "-",
+        ],
+    ] {
+        let (code, out, err) = run(&args);
+        assert_eq!(code, 0, "{args:?}: {err}");
+        out.parse::<toml_edit::DocumentMut>()
+            .unwrap_or_else(|e| panic!("{args:?}: standard output is not only TOML: {e}\n{out}"));
+        assert!(!err.contains("wrote"), "{args:?}: {err}");
+    }
+}

@@ -8,7 +8,7 @@ use clap::Args;
 use serde::Serialize;
 
 use super::args::Format;
-use super::{CliError, EXIT_OK, print};
+use super::{CliError, EXIT_OK};
 use crate::ctd::cnv::{self, Cast};
 use crate::ctd::profile::{self, Level, Options, Profile};
 
@@ -267,10 +267,15 @@ pub fn run(a: &CtdArgs) -> Result<ExitCode, CliError> {
         bin_m: a.bin_m,
         latitude_deg: None,
     };
+    if let Some(out) = &a.write {
+        super::output::check_out("--write", out, a.force)?;
+    }
     let r = read(&a.file, &options).map_err(CliError::Usage)?;
     if let Some(out) = &a.write {
         write_mission(a, &r, out)?;
     }
+    // With `--write -` the mission is the standard output: the summary goes to standard error.
+    let to_stderr = a.write.as_deref().is_some_and(crate::fsutil::is_stdout);
     let shown = match a.format {
         Format::Text => text(&r),
         Format::Json => {
@@ -280,7 +285,7 @@ pub fn run(a: &CtdArgs) -> Result<ExitCode, CliError> {
         }
         Format::Csv => csv(&r).map_err(CliError::Usage)?,
     };
-    print(&shown);
+    super::output::summary(&shown, to_stderr);
     Ok(ExitCode::from(EXIT_OK))
 }
 

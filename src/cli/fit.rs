@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use super::args::Format;
 use super::compare::read_text;
-use super::{CliError, EXIT_OK, print};
+use super::{CliError, EXIT_OK};
 use crate::calibrate::coeffs::{self, DragTarget, LinearFit};
 use crate::mission::{self, save};
 
@@ -206,7 +206,9 @@ fn finish(
         }
         Format::Csv => csv_rows(&r).map_err(|e| CliError::Output(e.to_string()))?,
     };
-    print(&text_out);
+    // With `--write -` the mission is the standard output: the summary goes to standard error.
+    let to_stderr = args.write.as_deref().is_some_and(crate::fsutil::is_stdout);
+    super::output::summary(&text_out, to_stderr);
     Ok(ExitCode::from(EXIT_OK))
 }
 
