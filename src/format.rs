@@ -30,6 +30,15 @@ pub fn hms(t_s: f64) -> String {
     format!("{sign}{}:{:02}:{:02}", t / 3600, t / 60 % 60, t % 60)
 }
 
+/// A time since the drop as `T+h:mm:ss`, or `T-h:mm:ss` before it (a fix before the drop time).
+pub fn since_drop(t_s: f64) -> String {
+    let text = hms(t_s);
+    match text.strip_prefix('-') {
+        Some(before) => format!("T-{before}"),
+        None => format!("T+{text}"),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -50,5 +59,7 @@ mod tests {
         assert_eq!(hms(-65.0), "-0:01:05");
         assert_eq!(hms(-0.2), "0:00:00");
         assert_eq!(hms(f64::NAN), "—");
+        assert_eq!(since_drop(65.0), "T+0:01:05");
+        assert_eq!(since_drop(-65.0), "T-0:01:05");
     }
 }

@@ -288,7 +288,7 @@ pub fn run(a: &LiveArgs) -> Result<ExitCode, CliError> {
     Ok(ExitCode::from(EXIT_OK))
 }
 
-use crate::format::hms;
+use crate::format::{hms, since_drop};
 
 /// One readable line per fix (`--format text`).
 pub fn text_line(s: &Session, r: &Report) -> String {
@@ -299,7 +299,7 @@ pub fn text_line(s: &Session, r: &Report) -> String {
             .map_or_else(|| "--:--:--".into(), |u| format_utc(u)[..8].to_string()),
     );
     if let Some(t) = fix.and_then(|f| f.t_s) {
-        line.push_str(&format!(" T+{}", hms(t)));
+        line.push_str(&format!(" {}", since_drop(t)));
     }
     if let Some(f) = fix {
         line.push_str(&format!(" {:7.1} m", f.depth_m));
@@ -318,10 +318,10 @@ pub fn text_line(s: &Session, r: &Report) -> String {
         let now = fix.and_then(|f| f.t_s).unwrap_or(0.0);
         match (r.state, clock) {
             (State::Landed, Some(c)) => {
-                line.push_str(&format!("  landed {c} (T+{})", hms(eta)));
+                line.push_str(&format!("  landed {c} ({})", since_drop(eta)));
             }
             (_, Some(c)) => line.push_str(&format!("  ETA {c} in {}", hms(eta - now))),
-            (_, None) => line.push_str(&format!("  ETA T+{} in {}", hms(eta), hms(eta - now))),
+            (_, None) => line.push_str(&format!("  ETA {} in {}", since_drop(eta), hms(eta - now))),
         }
         if let (Some(p5), Some(p95)) = (e.eta_p5_s, e.eta_p95_s)
             && p95 > p5
@@ -377,7 +377,7 @@ fn summary_text(s: &session::Summary, dropped: u64, errors: u64) -> String {
             out.push_str(&format!(", E {e:.0} N {n:.0} m of the drop point"));
         }
     } else if let Some(eta) = s.eta_s {
-        out.push_str(&format!("\n  predicted landing T+{}", hms(eta)));
+        out.push_str(&format!("\n  predicted landing {}", since_drop(eta)));
     }
     if let Some(d) = s.drag_scale {
         out.push_str(&format!(

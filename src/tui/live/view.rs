@@ -138,7 +138,7 @@ fn side(frame: &mut Frame, area: Rect, app: &LiveView) {
     let mut landing: Vec<Line> = Vec::new();
     let clock = |t: f64| {
         s.utc_of(t).map_or_else(
-            || format!("T+{}", hms(t)),
+            || crate::format::since_drop(t),
             |u| format_utc(u)[..8].to_string(),
         )
     };
