@@ -97,7 +97,19 @@ pub struct Row {
 /// and what is wrong.
 pub fn csv_rows(text: &str, what: &str) -> Result<Vec<Row>, (Option<usize>, String)> {
     let text = csv_text(text, what).map_err(|m| (None, m))?;
+    csv_rows_delimited(text, what, b',')
+}
+
+/// [`csv_rows`] with another field delimiter (seaplan's station lists use `;`) and without the
+/// comma checks of [`csv_text`]; a byte-order mark is stripped.
+pub fn csv_rows_delimited(
+    text: &str,
+    what: &str,
+    delimiter: u8,
+) -> Result<Vec<Row>, (Option<usize>, String)> {
+    let text = strip_bom(text);
     let mut reader = csv::ReaderBuilder::new()
+        .delimiter(delimiter)
         .has_headers(false)
         .flexible(true)
         .comment(Some(b'#'))

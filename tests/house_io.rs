@@ -522,3 +522,13 @@ fn a_mission_written_to_standard_output_is_alone_there() {
         assert!(!err.contains("wrote"), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn station_lines_count_comments_and_blank_lines() {
+    let text = "name,latitude,longitude,depth_m\nA,16.9,134.8,3000\n# comment\n\nB,99,134.8,3000\n";
+    let e = lander::deck::stations::parse(text, "s.csv").expect_err("latitude 99");
+    assert_eq!(e.line, 5, "{e}");
+    let semi = "Name;Lat;Lon;Type;Comment;Depth\n# c\n\nA;16,9;134,8;;;3000\nB;99;1;;;3000\n";
+    let e = lander::deck::stations::parse(semi, "s.csv").expect_err("latitude 99");
+    assert_eq!(e.line, 5, "{e}");
+}

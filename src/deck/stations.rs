@@ -85,16 +85,13 @@ pub fn parse(text: &str, file: &str) -> Result<Vec<Station>, StationError> {
     };
     let semicolon = header_line.contains(';');
     let delimiter = if semicolon { b';' } else { b',' };
-    let mut reader = csv::ReaderBuilder::new()
-        .delimiter(delimiter)
-        .has_headers(false)
-        .flexible(true)
-        .comment(Some(b'#'))
-        .from_reader(text.as_bytes());
-    let mut records = reader.records();
+    // The one CSV reader: it counts lines from the text (comment and blank lines included).
+    let rows = crate::input::csv_rows_delimited(text, "station list", delimiter)
+        .map_err(|(line, m)| fail(line.unwrap_or(header_index + 1), "row", None, m))?;
+    let mut records = rows.into_iter();
     let header = match records.next() {
-        Some(Ok(h)) => h,
-        _ => {
+        Some(h) => h,
+        None => {
             return Err(fail(
                 header_index + 1,
                 "header",
@@ -103,9 +100,8 @@ pub fn parse(text: &str, file: &str) -> Result<Vec<Station>, StationError> {
             ));
         }
     };
-    let header_no = header
-        .position()
-        .map_or(header_index + 1, |p| p.line() as usize);
+    let header_no = header.line;
+    let header = csv::StringRecord::from(header.fields);
     let names: Vec<String> = header.iter().map(|h| h.trim().to_lowercase()).collect();
     let find = |wanted: &[&str]| names.iter().position(|n| wanted.contains(&n.as_str()));
     let columns = if semicolon {
@@ -172,12 +168,9 @@ pub fn parse(text: &str, file: &str) -> Result<Vec<Station>, StationError> {
     };
     let mut stations: Vec<Station> = Vec::new();
     let mut seen: HashMap<String, usize> = HashMap::new();
-    for record in records {
-        let record = record.map_err(|e| {
-            let line = e.position().map_or(0, |p| p.line() as usize);
-            fail(line, "row", None, format!("cannot read the row: {e}"))
-        })?;
-        let line = record.position().map_or(0, |p| p.line() as usize);
+    for row in records {
+        let line = row.line;
+        let record = csv::StringRecord::from(row.fields);
         if record.iter().all(|f| f.trim().is_empty()) {
             continue;
         }
