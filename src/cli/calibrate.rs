@@ -11,7 +11,7 @@ use super::args::{DesignArgs, Resolved};
 use super::compare::load_log;
 use super::{CliError, EXIT_OK};
 use crate::calibrate::{self, Calibration, Dive, FitKind, Parameter, Provenance};
-use crate::divelog::{self, DiveLog};
+use crate::divelog::DiveLog;
 use crate::mission::Design;
 
 /// Output format of `calibrate` and the `fit-*` commands.
@@ -411,7 +411,7 @@ fn load_logs(
                 resolved.source.display_name()
             )));
         }
-        let logs = divelog::load_for_mission(&resolved.mission, &resolved.source)
+        let logs = crate::load::dive_logs(&resolved.mission, &resolved.source)
             .map_err(|e| CliError::Usage(e.to_string()))?;
         return Ok(logs
             .into_iter()
@@ -489,14 +489,17 @@ pub fn prepare(args: &CalibrateArgs) -> Result<Prepared, CliError> {
             max_iterations: args.max_iterations,
         },
         &provenance,
-        &crate::mission::load::cast_reader(
-            resolved
-                .source
-                .path
-                .as_deref()
-                .and_then(std::path::Path::parent)
-                .map(std::path::Path::to_path_buf),
-        ),
+        &|text: &str| {
+            let read_cast = crate::load::cast_reader(
+                resolved
+                    .source
+                    .path
+                    .as_deref()
+                    .and_then(std::path::Path::parent)
+                    .map(std::path::Path::to_path_buf),
+            );
+            crate::load::parse_with(text, &out_name, &read_cast).map_err(|e| e.to_string())
+        },
     )
     .map_err(CliError::Usage)?;
     drop(dives);
@@ -514,19 +517,17 @@ pub fn prepare(args: &CalibrateArgs) -> Result<Prepared, CliError> {
 /// says so: the warning, if any.
 fn logs_do_not_resolve(path: &std::path::Path, text: &str) -> Option<String> {
     let shown = path.display().to_string();
-    let m = crate::mission::parse(text, &shown).ok()?;
+    let m = crate::load::parse(text, &shown).ok()?;
     let source = crate::mission::load::Source {
         path: Some(path.to_path_buf()),
         text: text.to_string(),
     };
-    crate::divelog::load_for_mission(&m, &source)
-        .err()
-        .map(|e| {
-            format!(
-                "{shown}: its site.dive_logs do not resolve from its folder ({e}); \
-                 edit the paths or write it beside the original"
-            )
-        })
+    crate::load::dive_logs(&m, &source).err().map(|e| {
+        format!(
+            "{shown}: its site.dive_logs do not resolve from its folder ({e}); \
+             edit the paths or write it beside the original"
+        )
+    })
 }
 
 /// Runs `calibrate`.
@@ -569,7 +570,7 @@ pub fn log_miss(resolved: &Resolved) -> Option<calibrate::miss::LogMiss> {
     if resolved.mission.site.dive_logs.is_empty() {
         return None;
     }
-    let logs = divelog::load_for_mission(&resolved.mission, &resolved.source).ok()?;
+    let logs = crate::load::dive_logs(&resolved.mission, &resolved.source).ok()?;
     calibrate::miss::check(&resolved.mission, &logs)
 }
 

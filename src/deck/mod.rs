@@ -13,112 +13,16 @@ pub mod stations;
 use crate::mission::validate::err;
 use crate::mission::{FieldError, Mission};
 
-/// Checks a mission's deck tables: schema 1 has none; in schema 2 the budget, the inventory
-/// (it must build at least one design in the search space, or the error says what is missing),
-/// the ship and the depth-rating safety factor.
+/// Checks what mission validation ([`crate::mission::validate::deck_tables`]) cannot: that a
+/// schema-2 mission's inventory builds at least one design in the search space (or the error
+/// says what is missing). The loader runs it after the mission's own checks.
 pub fn validate(m: &Mission) -> Result<(), FieldError> {
-    let deck = !m.components.is_empty() || m.inventory.is_some() || m.ship.is_some();
-    if m.schema != schema2::SCHEMA_BUDGET {
-        if deck {
-            let key = if !m.components.is_empty() {
-                "component"
-            } else if m.inventory.is_some() {
-                "inventory"
-            } else {
-                "ship"
-            };
-            return Err(err(
-                key,
-                "(given)",
-                "needs schema = 2 (a buoyancy budget); `lander migrate` rewrites a schema-1 file",
-            ));
-        }
-        if let Some(f) = m.limits.depth_rating_safety_factor {
-            return Err(err(
-                "limits.depth_rating_safety_factor",
-                f,
-                "needs schema = 2 (component depth ratings)",
-            ));
-        }
-        return Ok(());
-    }
-    budget::check(&m.components)?;
-    unique_names(m)?;
-    if let Some(f) = m.limits.depth_rating_safety_factor {
-        crate::mission::validate::range(
-            "limits.depth_rating_safety_factor",
-            f,
-            Some((1.0, false)),
-            Some((10.0, false)),
-            "",
-        )?;
-    }
-    if let Some(ship) = &m.ship {
-        schema2::check_ship(ship)?;
-    }
-    if let Some(inv) = &m.inventory {
-        let stock = inv.check()?;
-        if let Err(e) = inventory::space(inv, &stock, &m.search) {
-            return Err(err("inventory", "(as listed)", e.to_string()));
-        }
-    }
-    Ok(())
-}
-
-/// The first repeat in `labels`: its index and the index of the entry it repeats.
-fn repeated<'a>(labels: impl Iterator<Item = &'a str>) -> Option<(usize, usize)> {
-    let mut seen: std::collections::HashMap<&str, usize> = std::collections::HashMap::new();
-    for (i, label) in labels.enumerate() {
-        if let Some(&first) = seen.get(label) {
-            return Some((i, first));
-        }
-        seen.insert(label, i);
-    }
-    None
-}
-
-/// Refuses two components, two weights or two plates of one name: their loading lines and
-/// messages could not be told apart. An unnamed weight or plate goes by its label
-/// (`25 kg weight`), so two unnamed kinds of one size are a repeat too.
-fn unique_names(m: &Mission) -> Result<(), FieldError> {
-    let names: Vec<String> = m
-        .components
-        .iter()
-        .map(|c| c.name.trim().to_string())
-        .collect();
-    if let Some((i, first)) = repeated(names.iter().map(String::as_str)) {
-        return Err(err(
-            &format!("component[{i}].name"),
-            crate::input::echo(&names[i]),
-            format!("component[{first}] has this name already: give each component its own name"),
-        ));
-    }
     let Some(inv) = &m.inventory else {
         return Ok(());
     };
-    let weights: Vec<String> = inv.weights.iter().map(|w| w.label()).collect();
-    if let Some((i, first)) = repeated(weights.iter().map(String::as_str)) {
-        return Err(err(
-            &format!("inventory.weight[{i}].name"),
-            crate::input::echo(&weights[i]),
-            format!(
-                "inventory.weight[{first}] is {} already: list each kind once (add up the counts) \
-                 or name them apart",
-                crate::input::echo(&weights[first])
-            ),
-        ));
-    }
-    let plates: Vec<String> = inv.plates.iter().map(|p| p.label()).collect();
-    if let Some((i, first)) = repeated(plates.iter().map(String::as_str)) {
-        return Err(err(
-            &format!("inventory.plate[{i}].name"),
-            crate::input::echo(&plates[i]),
-            format!(
-                "inventory.plate[{first}] is {} already: list each kind once (add up the counts) \
-                 or name them apart",
-                crate::input::echo(&plates[first])
-            ),
-        ));
+    let stock = inv.check()?;
+    if let Err(e) = inventory::space(inv, &stock, &m.search) {
+        return Err(err("inventory", "(as listed)", e.to_string()));
     }
     Ok(())
 }

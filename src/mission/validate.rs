@@ -2,6 +2,8 @@
 //! allowed range; the loader ties the key to a line and column in the file.
 
 use super::error::FieldError;
+pub use super::error::fmt_value;
+pub(crate) use super::error::{err, range};
 use super::schema::{Design, Mission};
 
 /// Deepest water depth accepted, m (the deepest ocean is about 10 935 m).
@@ -62,68 +64,6 @@ pub const POPULATION: (usize, usize) = (4, 100_000);
 /// NSGA-II evaluation budgets accepted (the paper: 10 000); at about 1 µs an evaluation the
 /// largest runs for tens of seconds, in memory of two populations.
 pub const EVALUATIONS: (usize, usize) = (1, 10_000_000);
-
-/// A number as echoed in messages: short whatever its size (`1e308`, `5e-324`, `0.96`).
-pub fn fmt_value(value: f64) -> String {
-    if value.is_nan() {
-        "nan".to_string()
-    } else if value.is_infinite() {
-        if value > 0.0 { "inf" } else { "-inf" }.to_string()
-    } else if value != 0.0 && !(1e-4..1e9).contains(&value.abs()) {
-        format!("{value:e}")
-    } else {
-        let plain = format!("{value}");
-        if plain.len() > 24 {
-            format!("{value:.6e}")
-        } else {
-            plain
-        }
-    }
-}
-
-pub(crate) fn err(key: &str, value: impl ToString, allowed: impl Into<String>) -> FieldError {
-    FieldError {
-        key: key.to_string(),
-        value: value.to_string(),
-        allowed: allowed.into(),
-    }
-}
-
-/// Checks that `value` is finite and lies in the interval described by `lo`/`hi`.
-/// `lo_open`/`hi_open` make that end exclusive; `None` leaves it unbounded.
-pub(crate) fn range(
-    key: &str,
-    value: f64,
-    lo: Option<(f64, bool)>,
-    hi: Option<(f64, bool)>,
-    unit: &str,
-) -> Result<(), FieldError> {
-    let lo_ok = lo.is_none_or(|(l, open)| if open { value > l } else { value >= l });
-    let hi_ok = hi.is_none_or(|(h, open)| if open { value < h } else { value <= h });
-    if value.is_finite() && lo_ok && hi_ok {
-        return Ok(());
-    }
-    let left = match lo {
-        Some((l, true)) => format!("({}", fmt_value(l)),
-        Some((l, false)) => format!("[{}", fmt_value(l)),
-        None => "(-inf".to_string(),
-    };
-    let right = match hi {
-        Some((h, true)) => format!("{})", fmt_value(h)),
-        Some((h, false)) => format!("{}]", fmt_value(h)),
-        None => "inf)".to_string(),
-    };
-    let unit = if unit.is_empty() {
-        String::new()
-    } else {
-        format!(" {unit}")
-    };
-    Err(err(
-        key,
-        fmt_value(value),
-        format!("must be a finite number in {left}, {right}{unit}"),
-    ))
-}
 
 pub(crate) fn positive(key: &str, value: f64, unit: &str) -> Result<(), FieldError> {
     range(key, value, Some((0.0, true)), None, unit)
@@ -235,15 +175,14 @@ fn ordered(key_lo: &str, lo: f64, key_hi: &str, hi: f64) -> Result<(), FieldErro
 
 /// Checks every value of a parsed mission; the first problem found is returned.
 pub fn mission(m: &Mission) -> Result<(), FieldError> {
-    if m.schema != super::schema::SCHEMA_VERSION && m.schema != crate::deck::schema2::SCHEMA_BUDGET
-    {
+    if m.schema != super::schema::SCHEMA_VERSION && m.schema != super::schema::SCHEMA_BUDGET {
         return Err(err(
             "schema",
             m.schema,
             format!(
                 "this program reads schema {} and {} (with a buoyancy budget)",
                 super::schema::SCHEMA_VERSION,
-                crate::deck::schema2::SCHEMA_BUDGET
+                super::schema::SCHEMA_BUDGET
             ),
         ));
     }
@@ -251,10 +190,28 @@ pub fn mission(m: &Mission) -> Result<(), FieldError> {
     if m.name.trim().is_empty() {
         return Err(err("name", "\"\"", "must not be empty"));
     }
+    lander(m)?;
+    drag(m)?;
+    subsidence_and_environment(m)?;
+    site_design_and_limits(m)?;
+    search(m)?;
+    simulation(m)?;
+    if let Some(c) = &m.calibration {
+        calibration(c)?;
+    }
+    super::live::validate(&m.live)?;
+    super::dive::validate(m)?;
+    deck_tables(m)
+}
+
+/// Checks that `v` is finite and lies in the closed interval `[lo, hi]`.
+fn within(key: &str, v: f64, (lo, hi): (f64, f64), unit: &str) -> Result<(), FieldError> {
+    range(key, v, Some((lo, false)), Some((hi, false)), unit)
+}
+
+/// Checks `[lander]`: masses, buoyancies, the ballast density, the added mass, the trim.
+fn lander(m: &Mission) -> Result<(), FieldError> {
     let l = &m.lander;
-    let within = |key: &str, v: f64, (lo, hi): (f64, f64), unit: &str| {
-        range(key, v, Some((lo, false)), Some((hi, false)), unit)
-    };
     within("lander.frame_mass_kg", l.frame_mass_kg, FRAME_MASS_KG, "kg")?;
     within(
         "lander.frame_net_buoyancy_kg",
@@ -283,7 +240,11 @@ pub fn mission(m: &Mission) -> Result<(), FieldError> {
         Some((trim, false)),
         "kg",
     )?;
+    Ok(())
+}
 
+/// Checks `[drag]`: the coefficients, the plate factor and its fit range, the scale.
+fn drag(m: &Mission) -> Result<(), FieldError> {
     let d = &m.drag;
     within(
         "drag.lander_quadratic_n_s2_m2",
@@ -326,7 +287,11 @@ pub fn mission(m: &Mission) -> Result<(), FieldError> {
         d.plate_fit_max_m2,
     )?;
     within("drag.scale", d.scale, DRAG_SCALE, "")?;
+    Ok(())
+}
 
+/// Checks `[subsidence]` and `[environment]`.
+fn subsidence_and_environment(m: &Mission) -> Result<(), FieldError> {
     within(
         "subsidence.slope_mm_per_m_s",
         m.subsidence.slope_mm_per_m_s,
@@ -352,7 +317,11 @@ pub fn mission(m: &Mission) -> Result<(), FieldError> {
         WATER_DENSITY_KG_M3,
         "kg/m³ (fresh water to brine)",
     )?;
+    Ok(())
+}
 
+/// Checks the site depth, the design against the mission and `[limits]`.
+fn site_design_and_limits(m: &Mission) -> Result<(), FieldError> {
     depth("site.depth_m", m.site.depth_m)?;
     design_in_mission("design.", m, &m.design)?;
     within(
@@ -368,7 +337,12 @@ pub fn mission(m: &Mission) -> Result<(), FieldError> {
         Some((SUBSIDENCE_MM.1, false)),
         "mm",
     )?;
+    Ok(())
+}
 
+/// Checks `[search]`: ordered bounds, the optimiser's settings, a positive plate factor over
+/// the plate range.
+fn search(m: &Mission) -> Result<(), FieldError> {
     let s = &m.search;
     spheres("search.spheres_min", s.spheres_min)?;
     spheres("search.spheres_max", s.spheres_max)?;
@@ -411,7 +385,11 @@ pub fn mission(m: &Mission) -> Result<(), FieldError> {
             ));
         }
     }
+    Ok(())
+}
 
+/// Checks `[simulation]`, including the most steps the reference integrator could take.
+fn simulation(m: &Mission) -> Result<(), FieldError> {
     let sim = &m.simulation;
     within(
         "simulation.reference_step_s",
@@ -441,17 +419,61 @@ pub fn mission(m: &Mission) -> Result<(), FieldError> {
             ),
         ));
     }
-    if let Some(c) = &m.calibration {
-        calibration(c)?;
+    Ok(())
+}
+
+/// Checks a mission's deck tables: schema 1 has none; in schema 2 the budget, the inventory's
+/// values, the ship and the depth-rating safety factor. Whether the inventory builds a design
+/// in the search space takes the deck's enumeration, so the loader checks that on top.
+pub fn deck_tables(m: &Mission) -> Result<(), FieldError> {
+    let deck = !m.components.is_empty() || m.inventory.is_some() || m.ship.is_some();
+    if m.schema != super::schema::SCHEMA_BUDGET {
+        if deck {
+            let key = if !m.components.is_empty() {
+                "component"
+            } else if m.inventory.is_some() {
+                "inventory"
+            } else {
+                "ship"
+            };
+            return Err(err(
+                key,
+                "(given)",
+                "needs schema = 2 (a buoyancy budget); `lander migrate` rewrites a schema-1 file",
+            ));
+        }
+        if let Some(f) = m.limits.depth_rating_safety_factor {
+            return Err(err(
+                "limits.depth_rating_safety_factor",
+                f,
+                "needs schema = 2 (component depth ratings)",
+            ));
+        }
+        return Ok(());
     }
-    super::live::validate(&m.live)?;
-    super::dive::validate(m)?;
-    crate::deck::validate(m)
+    super::budget::check(&m.components)?;
+    unique_names(m)?;
+    if let Some(f) = m.limits.depth_rating_safety_factor {
+        range(
+            "limits.depth_rating_safety_factor",
+            f,
+            Some((1.0, false)),
+            Some((10.0, false)),
+            "",
+        )?;
+    }
+    if let Some(ship) = &m.ship {
+        super::ship::check(ship)?;
+    }
+    if let Some(inv) = &m.inventory {
+        inv.check()?;
+    }
+    Ok(())
 }
 
 /// Checks the `[calibration]` provenance table.
 pub fn calibration(c: &super::schema::CalibrationRecord) -> Result<(), FieldError> {
-    if c.fit.parse::<crate::calibrate::FitKind>().is_err() {
+    if c.fit.parse::<super::schema::FitKind>().is_err() {
         return Err(err(
             "calibration.fit",
             format!("\"{}\"", c.fit),
@@ -501,6 +523,64 @@ pub fn design_in_mission(prefix: &str, m: &Mission, d: &Design) -> Result<(), Fi
         ))
     }
 }
+/// The first repeat in `labels`: its index and the index of the entry it repeats.
+fn repeated<'a>(labels: impl Iterator<Item = &'a str>) -> Option<(usize, usize)> {
+    let mut seen: std::collections::HashMap<&str, usize> = std::collections::HashMap::new();
+    for (i, label) in labels.enumerate() {
+        if let Some(&first) = seen.get(label) {
+            return Some((i, first));
+        }
+        seen.insert(label, i);
+    }
+    None
+}
+
+/// Refuses two components, two weights or two plates of one name: their loading lines and
+/// messages could not be told apart. An unnamed weight or plate goes by its label
+/// (`25 kg weight`), so two unnamed kinds of one size are a repeat too.
+fn unique_names(m: &Mission) -> Result<(), FieldError> {
+    let names: Vec<String> = m
+        .components
+        .iter()
+        .map(|c| c.name.trim().to_string())
+        .collect();
+    if let Some((i, first)) = repeated(names.iter().map(String::as_str)) {
+        return Err(err(
+            &format!("component[{i}].name"),
+            crate::input::echo(&names[i]),
+            format!("component[{first}] has this name already: give each component its own name"),
+        ));
+    }
+    let Some(inv) = &m.inventory else {
+        return Ok(());
+    };
+    let weights: Vec<String> = inv.weights.iter().map(|w| w.label()).collect();
+    if let Some((i, first)) = repeated(weights.iter().map(String::as_str)) {
+        return Err(err(
+            &format!("inventory.weight[{i}].name"),
+            crate::input::echo(&weights[i]),
+            format!(
+                "inventory.weight[{first}] is {} already: list each kind once (add up the counts) \
+                 or name them apart",
+                crate::input::echo(&weights[first])
+            ),
+        ));
+    }
+    let plates: Vec<String> = inv.plates.iter().map(|p| p.label()).collect();
+    if let Some((i, first)) = repeated(plates.iter().map(String::as_str)) {
+        return Err(err(
+            &format!("inventory.plate[{i}].name"),
+            crate::input::echo(&plates[i]),
+            format!(
+                "inventory.plate[{first}] is {} already: list each kind once (add up the counts) \
+                 or name them apart",
+                crate::input::echo(&plates[first])
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// Refuses a name holding control characters (an escape sequence, a bell): names are shown
 /// in every output, the planner and the sheet, where such bytes would drive the terminal.
 fn printable_names(m: &Mission) -> Result<(), FieldError> {
