@@ -532,3 +532,26 @@ fn station_lines_count_comments_and_blank_lines() {
     let e = lander::deck::stations::parse(semi, "s.csv").expect_err("latitude 99");
     assert_eq!(e.line, 5, "{e}");
 }
+
+#[test]
+fn an_endless_cast_named_by_a_mission_is_refused() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let m = dir.path().join("cast.toml");
+    let m_s = m.to_str().expect("utf8");
+    let (code, _, err) = run(&[
+        "ctd",
+        "tests/data/ctd/north-pacific-small.cnv",
+        "--write",
+        m_s,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&m).expect("read");
+    let start = text.find("cast = \"").expect("cast key") + "cast = \"".len();
+    let end = start + text[start..].find('"').expect("closing quote");
+    let endless = format!("{}/dev/zero{}", &text[..start], &text[end..]);
+    std::fs::write(&m, endless).expect("write");
+    let (code, out, err) = run(&["check", m_s]);
+    assert_eq!(code, 2, "{out}{err}");
+    assert!(err.contains("/dev/zero: is larger than"), "{err}");
+    one_voice(&err);
+}
