@@ -1,232 +1,75 @@
-//! Re-prediction: after each accepted fix, the mission's descent refitted to the fixes so far,
-//! the landing time with a p5–p95 interval, the landing point with an error ellipse, touchdown,
-//! and the alarms.
+//! Re-prediction of the whole dive: after each accepted fix, the descent refitted to the fixes so
+//! far, the landing time with a p5–p95 interval, the landing point with an error ellipse,
+//! touchdown, then the release, the lift-off, the ascent refitted ([`super::ascent`]) with the
+//! surfacing time and point, the surfacing, and the alarms.
 //!
-//! **The model and the fit.** The mission's descent is simulated once ([`Nominal`], the same
-//! `physics::simulate` the planner and `lander calibrate` use) at its own drag scale `s₀`. Scaling
-//! every drag term by `s/s₀` scales the terminal velocity at every depth by `k = √(s₀/s)`, so the
-//! descent at drag scale `s` is `z(t) = z₀(k·t)`: exact for the steady descent (linear drag and
-//! the few-second start-up aside: the start-up lag of about 10 s is off by a factor `k`, a few
-//! metres). The one parameter `k` is fitted by weighted Gauss–Newton on the accepted fixes
-//! (weights 1/σ², σ the fix's own accuracy or [`super::track::noise_floor_m`]), warm-started
-//! from the last fit, at most [`MAX_ITERATIONS`] steps, on at most [`MAX_FIT_POINTS`] fixes
-//! spread evenly over the dive: a refit costs microseconds, not the dozens of simulations of a
-//! full calibration ([`crate::calibrate::calibrate`] runs once at the end, in the summary).
-//! Thinning also makes the standard error conservative, which suits USBL errors that are
-//! correlated from fix to fix. The fitted drag scale is `s = s₀/k²`.
+//! **The descent fit.** The mission's descent is simulated once ([`Nominal`], the same
+//! `physics::simulate` the planner and `lander calibrate` use) and tabulated by depth
+//! ([`DepthTable`]): a lander whose speed at every depth is the nominal's times `1/(a − b·z/H)`
+//! reaches depth `z` at `t(z) = a·A(z) − b·B(z)`. `a` is the uniform scale a wrong drag (or a
+//! wrong weight) gives (`a = √(s/s₀)` for drag scale `s`); `b` is what a net weight changing
+//! with depth adds (compressible flotation, denser deep water). Both are fitted by weighted
+//! linear least squares of the fixes' times (weights `v²/σ²`, σ the fix's own accuracy or
+//! [`super::track::noise_floor_m`], `v` the fitted speed at the fix's depth), on at most
+//! [`MAX_FIT_POINTS`] fixes spread evenly over the dive, with a normal prior on `b` of standard
+//! deviation [`DEPTH_TREND_PRIOR`]·a: with few or shallow fixes `b` stays near 0 and the fit is
+//! the one-scale fit; the deeper the fixes reach, the more they say about `b`. The fit is
+//! closed-form (no iteration, a pass over at most 200 fixes). The reported drag scale is the
+//! mission's times `(T/T₀)²` (the uniform drag scale with the same landing time).
 //!
-//! **Landing time.** `T = T₀/k` with `T₀` the nominal landing time; its standard deviation
-//! combines the fit's (`T₀·σ_k/k²`) and a fix's noise at the seabed over the landing speed;
+//! **Landing time.** `T = a·A(H) − b·B(H)`; its standard deviation combines the fit's
+//! covariance (χ²-scaled, at least 1) and a fix's noise at the seabed over the landing speed;
 //! p5 and p95 are ±1.645 σ (normal). Before [`MIN_FIT_FIXES`] fixes below [`MIN_FIT_DEPTH_M`]
 //! the prediction is the mission's own with the declared drag-scale uncertainty (at least
 //! [`PRIOR_DRAG_SCALE_REL`]).
 //!
-//! **Landing point.** The position now (a robust line through the recent fixes) plus the drift
-//! still to come: from the mission's current profile when it has one (`∫ u dt` along the fitted
-//! descent), otherwise the observed horizontal velocity (a least-squares line over the last
-//! [`DRIFT_WINDOW_S`]) times the time left. The 95 % error ellipse (χ²₂ = 5.991) adds the
-//! position's and the velocity's scatter, the time's uncertainty, and, with a profile, the
-//! difference between the observed drift and the profile's.
+//! **Landing point.** [`super::place`]: the position now plus the drift still to come (the
+//! mission's current profile along the fitted descent, or the observed drift).
 //!
-//! **Touchdown.** The last fixes over at least [`STILL_WINDOW_S`] (and at least
-//! [`STILL_MIN_FIXES`] of them) with a depth slope that is,
-//! with two standard errors to spare, below half the fitted descent speed: within 5 % of the seabed
-//! that is a landing, shallower a stall. The landing time is where a line through the descent
-//! fixes before it meets the bottom depth; its slope is the landing speed and Eq. 12 gives the
-//! subsidence.
+//! **Touchdown.** Dense fixes: the last fixes over at least [`STILL_WINDOW_S`] (and at least
+//! [`STILL_MIN_FIXES`] of them) with a depth slope that is, with two standard errors to spare,
+//! below half the fitted landing speed: within 5 % of the seabed that is a landing, shallower
+//! a stall. The landing time is where a line through the descent fixes before it meets the
+//! bottom depth. Sparse fixes (more than [`SPARSE_GAP_S`] apart): a fix at the seabed depth
+//! within two standard deviations is the landing, at the predicted landing time kept between
+//! that fix and the one before. Eq. 12 gives the subsidence from the landing speed.
+//!
+//! **Release and ascent.** A release command ([`Estimator::release`]) after the touchdown makes
+//! the state `releasing`; the lift-off ([`super::ascent::lifted_off`]) makes it `ascending`,
+//! with or without a command; a fix within [`SURFACED_M`] of the surface after that is the
+//! surfacing.
 
-use super::track::{TrackedFix, noise_floor_m};
-use crate::mission::{Design, Mission};
+use super::ascent::{self, AscentFit, Rising};
+use super::place::{self, Placed};
+pub use super::nominal::{DepthTable, Nominal, NominalAscent};
+pub use super::state::{Alarm, Ellipse, SLOW_ASCENT_RATIO, State};
+use super::track::{SURFACE_M, TrackedFix, noise_floor_m};
+use crate::mission::Mission;
 
 /// Most fixes a refit uses (spread evenly over the dive).
 pub const MAX_FIT_POINTS: usize = 200;
-/// Most Gauss–Newton steps per refit.
-pub const MAX_ITERATIONS: usize = 8;
 /// Fixes below [`MIN_FIT_DEPTH_M`] needed before the fit replaces the mission's prediction.
 pub const MIN_FIT_FIXES: usize = 3;
 /// Fixes shallower than this, m, carry little about the drag (the start-up dominates).
 pub const MIN_FIT_DEPTH_M: f64 = 30.0;
 /// Relative standard deviation of the drag scale assumed before any fit, at least.
 pub const PRIOR_DRAG_SCALE_REL: f64 = 0.5;
-/// Window of the observed horizontal drift, s.
-pub const DRIFT_WINDOW_S: f64 = 600.0;
+/// Prior standard deviation of the depth trend `b` relative to `a` (a speed 10 % different at
+/// the seabed than at the surface; a 12 % change of net weight changes the speed by about 6 %).
+pub const DEPTH_TREND_PRIOR: f64 = 0.1;
 /// Shortest stretch of fixes that can show the lander has stopped, s.
 pub const STILL_WINDOW_S: f64 = 120.0;
 /// Fewest fixes that can show the lander has stopped (with [`STILL_WINDOW_S`], whichever
 /// spans longer).
 pub const STILL_MIN_FIXES: usize = 20;
+/// Fixes farther apart than this, s, are sparse: one at the seabed depth is the touchdown.
+pub const SPARSE_GAP_S: f64 = 60.0;
+/// A rising lander this close to the surface, m, has surfaced (the drop test's [`SURFACE_M`]).
+pub const SURFACED_M: f64 = SURFACE_M;
 /// Most accepted fixes kept; past it every other one is dropped (memory stays bounded).
 pub const MAX_STORED: usize = 200_000;
 /// One-sided normal quantile of 95 % (p5 and p95 are ±1.645 σ).
 const Z95: f64 = 1.644_853_6;
-/// χ² with two degrees of freedom at 95 % (error ellipse).
-const CHI2_2_95: f64 = 5.991_464_5;
-/// Interval of the nominal descent table, s.
-const TABLE_DT_S: f64 = 1.0;
-
-/// The mission's descent on a uniform time grid, for cheap refits.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Nominal {
-    /// Depth at `i·TABLE_DT_S`, m.
-    depth_m: Vec<f64>,
-    /// Velocity at `i·TABLE_DT_S`, m/s.
-    velocity_m_s: Vec<f64>,
-    /// Cumulative drift east along the descent (nominal time), m; empty without a current.
-    drift_east_m: Vec<f64>,
-    /// Cumulative drift north, m.
-    drift_north_m: Vec<f64>,
-    /// Nominal landing time, s.
-    pub landing_s: f64,
-    /// Nominal landing speed, m/s.
-    pub landing_velocity_m_s: f64,
-    /// Seabed depth, m.
-    pub seabed_m: f64,
-    /// The mission's drag scale.
-    pub drag_scale: f64,
-}
-
-/// East and north components of the current at `depth_m` from a profile, m/s (linear in
-/// depth per component, like [`crate::physics::drift`]); held constant past its ends.
-fn current_at(spec: &crate::mission::dive::CurrentSpec, depth_m: f64) -> (f64, f64) {
-    let d = &spec.depth_m;
-    let comp = |i: usize| {
-        let (s, c) = spec.toward_deg[i].to_radians().sin_cos();
-        (spec.speed_m_s[i] * s, spec.speed_m_s[i] * c)
-    };
-    if d.is_empty() || spec.speed_m_s.len() != d.len() || spec.toward_deg.len() != d.len() {
-        return (0.0, 0.0);
-    }
-    let i = d.partition_point(|z| *z <= depth_m);
-    if i == 0 {
-        return comp(0);
-    }
-    if i >= d.len() {
-        return comp(d.len() - 1);
-    }
-    let (a, b) = (comp(i - 1), comp(i));
-    let u = (depth_m - d[i - 1]) / (d[i] - d[i - 1]);
-    (a.0 + u * (b.0 - a.0), a.1 + u * (b.1 - a.1))
-}
-
-impl Nominal {
-    /// The mission's descent of `design` to `depth_m`; an error in words when it does not land.
-    pub fn new(mission: &Mission, design: &Design, depth_m: f64) -> Result<Self, String> {
-        let model = crate::physics::Model::new(mission);
-        let descent = crate::physics::simulate(&model, design, depth_m, TABLE_DT_S);
-        let crate::physics::Outcome::Landed {
-            time_s,
-            velocity_m_s,
-        } = descent.outcome
-        else {
-            return Err(format!(
-                "the mission's design {}: there is no descent to fit the fixes to",
-                descent.outcome.describe()
-            ));
-        };
-        let n = (time_s / TABLE_DT_S).ceil() as usize + 1;
-        let samples = &descent.samples;
-        let mut depth = Vec::with_capacity(n);
-        let mut velocity = Vec::with_capacity(n);
-        let mut j = 0;
-        for i in 0..n {
-            let t = (i as f64 * TABLE_DT_S).min(time_s);
-            depth.push(crate::calibrate::compare::depth_at_m(samples, t).min(depth_m));
-            while j + 1 < samples.len() && samples[j + 1].t_s <= t {
-                j += 1;
-            }
-            let v = match (samples.get(j), samples.get(j + 1)) {
-                (Some(a), Some(b)) if b.t_s > a.t_s => {
-                    let u = (t - a.t_s) / (b.t_s - a.t_s);
-                    a.velocity_m_s + u * (b.velocity_m_s - a.velocity_m_s)
-                }
-                (Some(a), _) => a.velocity_m_s,
-                _ => 0.0,
-            };
-            velocity.push(v);
-        }
-        let (mut de, mut dn) = (Vec::new(), Vec::new());
-        if !mission.current.depth_m.is_empty() {
-            de.reserve(n);
-            dn.reserve(n);
-            let (mut e, mut no) = (0.0, 0.0);
-            for &z in &depth {
-                de.push(e);
-                dn.push(no);
-                let (u, w) = current_at(&mission.current, z);
-                e += u * TABLE_DT_S;
-                no += w * TABLE_DT_S;
-            }
-        }
-        Ok(Nominal {
-            depth_m: depth,
-            velocity_m_s: velocity,
-            drift_east_m: de,
-            drift_north_m: dn,
-            landing_s: time_s,
-            landing_velocity_m_s: velocity_m_s,
-            seabed_m: depth_m,
-            drag_scale: mission.drag.scale,
-        })
-    }
-
-    /// Index and fraction of nominal time `t0` in the table.
-    fn locate(&self, t0: f64) -> Option<(usize, f64)> {
-        let x = t0 / TABLE_DT_S;
-        if x.is_nan() || x <= 0.0 {
-            return None;
-        }
-        let i = x.floor() as usize;
-        if i + 1 >= self.depth_m.len() {
-            return None;
-        }
-        Some((i, x - i as f64))
-    }
-
-    /// Depth (m) and velocity (m/s) at nominal time `t0`: rest at the surface before, the seabed
-    /// after the landing.
-    pub fn at(&self, t0: f64) -> (f64, f64) {
-        match self.locate(t0) {
-            Some((i, u)) => (
-                self.depth_m[i] + u * (self.depth_m[i + 1] - self.depth_m[i]),
-                self.velocity_m_s[i] + u * (self.velocity_m_s[i + 1] - self.velocity_m_s[i]),
-            ),
-            None if t0 <= 0.0 || t0.is_nan() => (0.0, 0.0),
-            None => (self.seabed_m, 0.0),
-        }
-    }
-
-    /// Cumulative current drift at nominal time `t0`, m east and north; `None` without a profile.
-    fn drift_at(&self, t0: f64) -> Option<(f64, f64)> {
-        let last = self.drift_east_m.len().checked_sub(1)?;
-        let (e, n) = match self.locate(t0) {
-            Some((i, u)) => (
-                self.drift_east_m[i] + u * (self.drift_east_m[i + 1] - self.drift_east_m[i]),
-                self.drift_north_m[i] + u * (self.drift_north_m[i + 1] - self.drift_north_m[i]),
-            ),
-            None if t0 <= 0.0 => (0.0, 0.0),
-            None => (self.drift_east_m[last], self.drift_north_m[last]),
-        };
-        Some((e, n))
-    }
-
-    /// The descent at time scale `k` (drag scale `s₀/k²`) as `(t_s, depth_m)` about every
-    /// `step_s` seconds, from the drop to the landing (for charts).
-    pub fn curve(&self, k: f64, step_s: f64) -> Vec<(f64, f64)> {
-        if k.is_nan() || k <= 0.0 || step_s.is_nan() || step_s <= 0.0 {
-            return Vec::new();
-        }
-        let end = self.landing_s / k;
-        let n = ((end / step_s).ceil() as usize).min(10_000);
-        let mut out: Vec<(f64, f64)> = (0..n)
-            .map(|i| {
-                let t = i as f64 * step_s;
-                (t, self.at(k * t).0)
-            })
-            .collect();
-        out.push((end, self.seabed_m));
-        out
-    }
-}
 
 /// Settings of the estimator from the mission.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -245,6 +88,10 @@ pub struct Settings {
     pub subsidence_intercept_mm: f64,
     /// Relative standard deviation of the drag scale before any fix.
     pub prior_drag_scale_rel: f64,
+    /// Raise `not-rising` this long after the release command without a lift-off, s.
+    pub release_alarm_s: f64,
+    /// Raise `surfacing-far` when the predicted surfacing is farther from the ship, m.
+    pub surfacing_radius_m: f64,
 }
 
 impl Settings {
@@ -258,163 +105,14 @@ impl Settings {
             subsidence_slope_mm_per_m_s: mission.subsidence.slope_mm_per_m_s,
             subsidence_intercept_mm: mission.subsidence.intercept_mm,
             prior_drag_scale_rel: mission.uncertainty.drag_scale_rel.max(PRIOR_DRAG_SCALE_REL),
+            release_alarm_s: mission.live.release_alarm_s,
+            surfacing_radius_m: mission.live.surfacing_radius_m,
         }
     }
 
     /// Subsidence for landing speed `v` m/s, mm (Eq. 12).
     pub fn subsidence_mm(&self, velocity_m_s: f64) -> f64 {
         self.subsidence_slope_mm_per_m_s * velocity_m_s + self.subsidence_intercept_mm
-    }
-}
-
-/// What the lander is doing.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum State {
-    /// Not yet dropped (no drop time known).
-    Waiting,
-    /// On its way down.
-    Descending,
-    /// On the seabed.
-    Landed,
-    /// Stopped above the seabed (or the seabed is shallower than the mission says).
-    Stalled,
-}
-
-impl State {
-    /// The state's word.
-    pub fn word(self) -> &'static str {
-        match self {
-            State::Waiting => "waiting",
-            State::Descending => "descending",
-            State::Landed => "landed",
-            State::Stalled => "stalled",
-        }
-    }
-}
-
-/// Something the crew must look at. Each has a word and a symbol (never colour alone).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-#[serde(tag = "alarm", rename_all = "kebab-case")]
-pub enum Alarm {
-    /// No accepted fix for longer than the mission allows.
-    NoFix {
-        /// Time since the last accepted fix, s.
-        age_s: f64,
-        /// The mission's limit, s.
-        limit_s: f64,
-    },
-    /// The descent stopped above the seabed.
-    Stalled {
-        /// Where, m.
-        depth_m: f64,
-    },
-    /// The (predicted or observed) landing speed gives a subsidence over the limit.
-    LandingSpeed {
-        /// Subsidence, mm (Eq. 12).
-        subsidence_mm: f64,
-        /// The limit, mm.
-        limit_mm: f64,
-    },
-    /// The predicted landing lies outside the mission's radius of the drop point.
-    OutsideRadius {
-        /// Distance from the drop point, m.
-        distance_m: f64,
-        /// The radius, m.
-        radius_m: f64,
-    },
-    /// The predicted descent time exceeds the mission's limit.
-    DescentTime {
-        /// Predicted descent time, s.
-        eta_s: f64,
-        /// The limit, s.
-        limit_s: f64,
-    },
-}
-
-impl Alarm {
-    /// The alarm's word.
-    pub fn word(&self) -> &'static str {
-        match self {
-            Alarm::NoFix { .. } => "no-fix",
-            Alarm::Stalled { .. } => "stalled",
-            Alarm::LandingSpeed { .. } => "landing-speed",
-            Alarm::OutsideRadius { .. } => "outside-radius",
-            Alarm::DescentTime { .. } => "descent-time",
-        }
-    }
-
-    /// The alarm's symbol: `⚠` for the feed and the motion, `✗` for a broken limit.
-    pub fn symbol(&self) -> &'static str {
-        match self {
-            Alarm::NoFix { .. } | Alarm::Stalled { .. } => "⚠",
-            _ => "✗",
-        }
-    }
-
-    /// Symbol, word and the one figure, in at most 25 columns (the live view's side pane).
-    pub fn short(&self) -> String {
-        let s = self.symbol();
-        let w = self.word();
-        match *self {
-            Alarm::NoFix { age_s, limit_s } => format!("{s} {w} {age_s:.0} s >{limit_s:.0}"),
-            Alarm::Stalled { depth_m } => format!("{s} {w} at {depth_m:.0} m"),
-            Alarm::LandingSpeed { subsidence_mm, .. } => format!("{s} {w} {subsidence_mm:.1} mm"),
-            Alarm::OutsideRadius { distance_m, .. } => format!("{s} {w} {distance_m:.0} m"),
-            Alarm::DescentTime { eta_s, .. } => format!("{s} {w} {:.2} h", eta_s / 3600.0),
-        }
-    }
-
-    /// Symbol, word and figures, for people.
-    pub fn describe(&self) -> String {
-        let s = self.symbol();
-        match *self {
-            Alarm::NoFix { age_s, limit_s } => {
-                format!("{s} no fix for {age_s:.0} s (limit {limit_s:.0} s)")
-            }
-            Alarm::Stalled { depth_m } => format!("{s} stalled at {depth_m:.0} m"),
-            Alarm::LandingSpeed {
-                subsidence_mm,
-                limit_mm,
-            } => format!("{s} landing speed: subsidence {subsidence_mm:.1} > {limit_mm:.0} mm"),
-            Alarm::OutsideRadius {
-                distance_m,
-                radius_m,
-            } => format!("{s} outside radius: lands {distance_m:.0} m > {radius_m:.0} m out"),
-            Alarm::DescentTime { eta_s, limit_s } => format!(
-                "{s} descent time {:.2} h > {:.2} h",
-                eta_s / 3600.0,
-                limit_s / 3600.0
-            ),
-        }
-    }
-}
-
-/// A 95 % error ellipse, m.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-pub struct Ellipse {
-    /// Semi-major axis, m.
-    pub semi_major_m: f64,
-    /// Semi-minor axis, m.
-    pub semi_minor_m: f64,
-    /// Direction of the major axis, degrees clockwise from north in [0, 180).
-    pub bearing_deg: f64,
-}
-
-impl Ellipse {
-    /// The 95 % ellipse of a 2×2 covariance `[[ee, en], [en, nn]]`, m².
-    pub fn from_covariance(ee: f64, en: f64, nn: f64) -> Self {
-        let mean = 0.5 * (ee + nn);
-        let d = (0.25 * (ee - nn) * (ee - nn) + en * en).sqrt();
-        let (l1, l2) = ((mean + d).max(0.0), (mean - d).max(0.0));
-        // Major-axis direction: angle from east of the eigenvector, to a bearing from north.
-        let angle_from_east = 0.5 * (2.0 * en).atan2(ee - nn);
-        let bearing = (90.0 - angle_from_east.to_degrees()).rem_euclid(180.0);
-        Ellipse {
-            semi_major_m: (CHI2_2_95 * l1).sqrt(),
-            semi_minor_m: (CHI2_2_95 * l2).sqrt(),
-            bearing_deg: bearing,
-        }
     }
 }
 
@@ -462,6 +160,24 @@ pub struct Estimate {
     pub landing_north_m: Option<f64>,
     /// Its 95 % ellipse.
     pub ellipse: Option<Ellipse>,
+    /// Release command time since the drop, s.
+    pub release_cmd_t_s: Option<f64>,
+    /// Lift-off time since the drop, s (fitted once rising).
+    pub liftoff_t_s: Option<f64>,
+    /// Refitted ascent speed over the planned one.
+    pub ascent_scale: Option<f64>,
+    /// Predicted (or observed) surfacing time since the drop, s.
+    pub eta_surface_s: Option<f64>,
+    /// Its 5th percentile, s.
+    pub eta_surface_p5_s: Option<f64>,
+    /// Its 95th percentile, s.
+    pub eta_surface_p95_s: Option<f64>,
+    /// Predicted surfacing point east of the drop point, m.
+    pub surface_east_m: Option<f64>,
+    /// North, m.
+    pub surface_north_m: Option<f64>,
+    /// Its 95 % ellipse.
+    pub surface_ellipse: Option<Ellipse>,
 }
 
 /// An accepted fix kept for the fit.
@@ -477,37 +193,86 @@ pub struct Kept {
     pub en: Option<(f64, f64)>,
 }
 
+impl Placed for Kept {
+    fn t_s(&self) -> f64 {
+        self.t_s
+    }
+    fn depth_m(&self) -> f64 {
+        self.depth_m
+    }
+    fn en(&self) -> Option<(f64, f64)> {
+        self.en
+    }
+}
+
+/// The fitted descent: `t(z) = a·A(z) − b·B(z)` and the covariance of `(a, b)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct DescentFit {
+    a: f64,
+    b: f64,
+    /// aa, ab, bb.
+    cov: [f64; 3],
+}
+
 /// The estimator's state.
 #[derive(Debug, Clone)]
 pub struct Estimator {
     nominal: Nominal,
+    table: DepthTable,
+    ascent: Option<NominalAscent>,
     settings: Settings,
     kept: Vec<Kept>,
-    /// Fitted time scale k and its standard deviation.
-    k: f64,
-    k_sd: f64,
+    fit: DescentFit,
     fitted: bool,
     rms_m: f64,
     state: State,
     touchdown: Option<Touchdown>,
+    release_cmd_t_s: Option<f64>,
+    /// Index in `kept` of the first fix after the lift-off, and the fit.
+    liftoff: Option<(usize, f64)>,
+    ascent_fit: Option<AscentFit>,
+    surfaced: Option<(f64, Option<(f64, f64)>)>,
+    /// The ship east and north of the drop point, m.
+    ship_en: Option<(f64, f64)>,
     estimate: Estimate,
     /// Scratch for the thinned fit set.
     thin: Vec<Kept>,
 }
 
 impl Estimator {
-    /// An estimator for the descent `nominal` with `settings`.
+    /// An estimator for the descent `nominal` with `settings`, without an ascent model.
     pub fn new(nominal: Nominal, settings: Settings) -> Self {
+        Self::with_ascent(nominal, None, settings)
+    }
+
+    /// An estimator for the descent `nominal`, the ascent `ascent` (when the design rises) and
+    /// `settings`.
+    pub fn with_ascent(
+        nominal: Nominal,
+        ascent: Option<NominalAscent>,
+        settings: Settings,
+    ) -> Self {
+        let sd_a = 0.5 * settings.prior_drag_scale_rel;
         let mut e = Estimator {
-            k: 1.0,
-            k_sd: 0.5 * settings.prior_drag_scale_rel,
+            table: DepthTable::new(&nominal),
             nominal,
+            ascent,
+            fit: DescentFit {
+                a: 1.0,
+                b: 0.0,
+                cov: [sd_a * sd_a, 0.0, (DEPTH_TREND_PRIOR * DEPTH_TREND_PRIOR)],
+            },
             settings,
             kept: Vec::new(),
             fitted: false,
             rms_m: f64::NAN,
             state: State::Waiting,
             touchdown: None,
+            release_cmd_t_s: None,
+            liftoff: None,
+            ascent_fit: None,
+            surfaced: None,
+            ship_en: None,
             estimate: Estimate::default(),
             thin: Vec::with_capacity(MAX_FIT_POINTS),
         };
@@ -518,6 +283,11 @@ impl Estimator {
     /// The nominal descent.
     pub fn nominal(&self) -> &Nominal {
         &self.nominal
+    }
+
+    /// The nominal ascent, when the design rises.
+    pub fn nominal_ascent(&self) -> Option<&NominalAscent> {
+        self.ascent.as_ref()
     }
 
     /// The settings.
@@ -545,9 +315,39 @@ impl Estimator {
         &self.kept
     }
 
-    /// The fitted time scale `k` (drag scale `s₀/k²`).
+    /// The uniform time scale with the fitted landing time, `T₀/T` (drag scale `s₀/k²`).
     pub fn time_scale(&self) -> f64 {
-        self.k
+        let t = self.fitted_landing_s();
+        if t > 0.0 {
+            self.nominal.landing_s / t
+        } else {
+            1.0
+        }
+    }
+
+    /// The fitted descent as `(t_s, depth_m)` about every `step_m` of depth (for charts).
+    pub fn descent_curve(&self, step_m: f64) -> Vec<(f64, f64)> {
+        let f = self.fit;
+        self.table
+            .rows(step_m)
+            .map(|(z, a, b)| (f.a * a - f.b * b, z))
+            .collect()
+    }
+
+    /// The fitted ascent as `(t_s, depth_m)` every `step_s` (for charts); empty before it.
+    pub fn ascent_curve(&self, step_s: f64) -> Vec<(f64, f64)> {
+        let (Some(fit), Some(nom), Some(td)) = (self.ascent_fit, &self.ascent, self.touchdown)
+        else {
+            return Vec::new();
+        };
+        let (end, _) = fit.surfacing_s(nom);
+        let n = (((end - fit.t0_s) / step_s.max(1.0)).ceil().max(0.0) as usize).min(10_000);
+        (0..=n)
+            .map(|i| {
+                let t = fit.t0_s + i as f64 * step_s.max(1.0);
+                (t, fit.depth_at(nom, td.depth_m, t))
+            })
+            .collect()
     }
 
     /// Time of the last accepted fix since the drop, s.
@@ -560,6 +360,46 @@ impl Estimator {
         if self.state == State::Waiting {
             self.state = State::Descending;
         }
+    }
+
+    /// The ship's position east and north of the drop point, m (for `surfacing-far`).
+    pub fn set_ship(&mut self, en: Option<(f64, f64)>) {
+        self.ship_en = en;
+    }
+
+    /// The release command at `t_s` since the drop; false when one was given already.
+    pub fn release(&mut self, t_s: f64) -> bool {
+        if self.release_cmd_t_s.is_some() || !t_s.is_finite() {
+            return false;
+        }
+        self.release_cmd_t_s = Some(t_s);
+        if self.state == State::Landed {
+            self.state = State::Releasing;
+        }
+        let now = self.last_fix_s().unwrap_or(t_s);
+        self.predict(now);
+        true
+    }
+
+    /// The release command time since the drop, s.
+    pub fn release_cmd_t_s(&self) -> Option<f64> {
+        self.release_cmd_t_s
+    }
+
+    /// Where the lander is predicted to be horizontally at `t_s`, m east and north of the drop
+    /// point: the drop point plus the mission's current drift along the fitted descent (zero
+    /// without a profile), or the landing point once down. For slant ranges, which have no
+    /// bearing.
+    pub fn predicted_en(&self, t_s: f64) -> (f64, f64) {
+        if let Some(td) = self.touchdown
+            && let (Some(e), Some(n)) = (td.east_m, td.north_m)
+        {
+            return (e, n);
+        }
+        let k = self.time_scale();
+        self.nominal
+            .drift_at(k * t_s.max(0.0))
+            .map_or((0.0, 0.0), |(e, n)| (e / k, n / k))
     }
 
     /// Takes one fix from the track and updates the estimate (refit when it was accepted).
@@ -586,20 +426,42 @@ impl Estimator {
                 i += 1;
                 i % 2 == 1
             });
+            if let Some((first, t0)) = self.liftoff {
+                let idx = self.kept.partition_point(|p| p.t_s < self.kept_time(first, t0));
+                self.liftoff = Some((idx, t0));
+            }
         }
-        self.detect_touchdown();
-        if self.touchdown.is_none() {
-            self.refit();
+        match self.state {
+            State::Waiting | State::Descending | State::Stalled => {
+                self.detect_touchdown();
+                if self.touchdown.is_none() {
+                    self.refit();
+                }
+            }
+            State::Landed | State::Releasing => self.detect_liftoff(),
+            State::Ascending => {
+                self.refit_ascent();
+                self.detect_surfaced();
+            }
+            State::Surfaced => {}
         }
         self.predict(t_s);
+    }
+
+    /// Time of `kept[i]`, or `fallback` past the end.
+    fn kept_time(&self, i: usize, fallback: f64) -> f64 {
+        self.kept.get(i).map_or(fallback, |p| p.t_s)
     }
 
     /// The alarms at time `now_s` since the drop (the feed's clock or the wall clock).
     pub fn alarms(&self, now_s: Option<f64>) -> Vec<Alarm> {
         let mut out = Vec::new();
         let s = &self.settings;
-        if self.state != State::Waiting
-            && self.touchdown.is_none()
+        let watched = matches!(
+            self.state,
+            State::Descending | State::Releasing | State::Ascending | State::Stalled
+        );
+        if watched
             && let (Some(now), Some(last)) = (now_s, self.last_fix_s().or(Some(0.0)))
             && now - last > s.no_fix_alarm_s
         {
@@ -646,10 +508,57 @@ impl Estimator {
                 limit_s: s.max_descent_time_s,
             });
         }
+        self.ascent_alarms(now_s, &mut out);
         out
     }
 
-    /// Refits `k` to the kept fixes below [`MIN_FIT_DEPTH_M`].
+    /// `not-rising`, `slow-ascent` and `surfacing-far`.
+    fn ascent_alarms(&self, now_s: Option<f64>, out: &mut Vec<Alarm>) {
+        let s = &self.settings;
+        let e = &self.estimate;
+        if let (Some(cmd), Some(now), None) = (self.release_cmd_t_s, now_s, self.liftoff)
+            && now - cmd > s.release_alarm_s
+        {
+            out.push(Alarm::NotRising {
+                since_s: now - cmd,
+                limit_s: s.release_alarm_s,
+            });
+        }
+        if self.state == State::Ascending
+            && let Some(k) = e.ascent_scale
+            && 1.0 / k > SLOW_ASCENT_RATIO
+        {
+            out.push(Alarm::SlowAscent { ratio: 1.0 / k });
+        }
+        if self.state != State::Surfaced
+            && let (Some(ship), Some(east), Some(north)) =
+                (self.ship_en, e.surface_east_m, e.surface_north_m)
+        {
+            let distance = (east - ship.0).hypot(north - ship.1);
+            if distance > s.surfacing_radius_m {
+                out.push(Alarm::SurfacingFar {
+                    distance_m: distance,
+                    radius_m: s.surfacing_radius_m,
+                });
+            }
+        }
+    }
+
+    /// The fitted landing time, s.
+    fn fitted_landing_s(&self) -> f64 {
+        let (a, b) = self.table.at(self.nominal.seabed_m);
+        self.fit.a * a - self.fit.b * b
+    }
+
+    /// The fitted speed at `depth_m`, m/s.
+    fn fitted_speed_m_s(&self, depth_m: f64) -> f64 {
+        let (a0, _) = self.table.at(depth_m);
+        let v0 = self.nominal.at(a0).1;
+        let u = (depth_m / self.nominal.seabed_m).clamp(0.0, 1.0);
+        v0 / (self.fit.a - self.fit.b * u).max(1e-3)
+    }
+
+    /// Refits `(a, b)` to the kept fixes below [`MIN_FIT_DEPTH_M`] (module docs).
     fn refit(&mut self) {
         let usable = self
             .kept
@@ -660,134 +569,93 @@ impl Estimator {
             return;
         }
         self.thin.clear();
-        let deep: Vec<usize> = if usable > MAX_FIT_POINTS {
-            Vec::new()
-        } else {
-            (0..self.kept.len())
-                .filter(|&i| self.kept[i].depth_m >= MIN_FIT_DEPTH_M)
-                .collect()
-        };
         if usable > MAX_FIT_POINTS {
             // Spread MAX_FIT_POINTS over the kept fixes by time order, always with the last.
             let n = self.kept.len();
             let m = MAX_FIT_POINTS;
             for j in 0..m {
-                let i = (j * (n - 1)) / (m - 1);
-                let p = self.kept[i];
+                let p = self.kept[(j * (n - 1)) / (m - 1)];
                 if p.depth_m >= MIN_FIT_DEPTH_M {
                     self.thin.push(p);
                 }
             }
         } else {
-            self.thin.extend(deep.iter().map(|&i| self.kept[i]));
+            let kept = &self.kept;
+            self.thin
+                .extend(kept.iter().filter(|p| p.depth_m >= MIN_FIT_DEPTH_M).copied());
         }
-        let (k_min, k_max) = (
-            (self.nominal.drag_scale / 100.0).sqrt(),
-            (self.nominal.drag_scale / 0.01).sqrt(),
-        );
-        let mut k = if self.fitted { self.k } else { 1.0 };
-        let mut normal = 0.0;
-        let mut cost = 0.0;
-        for _ in 0..MAX_ITERATIONS {
-            let (mut g, mut h, mut c) = (0.0, 0.0, 0.0);
-            for p in &self.thin {
-                let (z, v) = self.nominal.at(k * p.t_s);
-                let w = 1.0 / (p.sigma_m * p.sigma_m);
-                let r = z - p.depth_m;
-                let j = v * p.t_s;
-                g += w * j * r;
-                h += w * j * j;
-                c += w * r * r;
-            }
-            normal = h;
-            cost = c;
-            if h.is_nan() || h <= 0.0 {
-                return;
-            }
-            let step = -g / h;
-            let next = (k + step).clamp(k_min, k_max);
-            let done = (next - k).abs() <= 1e-9 * k;
-            k = next;
-            if done {
-                break;
-            }
+        let seabed = self.nominal.seabed_m;
+        let a_prev = self.fit.a.max(0.05);
+        let prior_bb = 1.0 / (DEPTH_TREND_PRIOR * a_prev).powi(2);
+        let (mut saa, mut sab, mut sbb, mut ta, mut tb) = (0.0, 0.0, prior_bb, 0.0, 0.0);
+        let mut rows = Vec::with_capacity(self.thin.len());
+        for p in &self.thin {
+            let z = p.depth_m.min(seabed);
+            let (a, b) = self.table.at(z);
+            let v = self.fitted_speed_m_s(z).max(0.02);
+            let w = v * v / (p.sigma_m * p.sigma_m);
+            // t = a·A − b·B: the columns are A and −B.
+            saa += w * a * a;
+            sab -= w * a * b;
+            sbb += w * b * b;
+            ta += w * a * p.t_s;
+            tb -= w * b * p.t_s;
+            rows.push((a, b, w, v, p.t_s));
         }
-        let m = self.thin.len();
-        let dof = m.saturating_sub(1).max(1) as f64;
-        let chi2 = (cost / dof).max(1.0);
-        if normal.is_nan() || normal <= 0.0 || !k.is_finite() {
+        let det = saa * sbb - sab * sab;
+        if !(det.is_finite() && det > 0.0) {
             return;
         }
-        let mut ss = 0.0;
-        for p in &self.thin {
-            let r = self.nominal.at(k * p.t_s).0 - p.depth_m;
-            ss += r * r;
+        let fa = (sbb * ta - sab * tb) / det;
+        let fb = (saa * tb - sab * ta) / det;
+        if !(fa.is_finite() && fb.is_finite()) || fa <= 0.05 || fa > 20.0 {
+            return;
         }
+        let (mut chi, mut ss) = (0.0, 0.0);
+        for &(a, b, w, v, t) in &rows {
+            let r = t - (fa * a - fb * b);
+            chi += w * r * r;
+            ss += (v * r) * (v * r);
+        }
+        let m = rows.len();
+        let chi2 = (chi / m.saturating_sub(2).max(1) as f64).max(1.0);
+        self.fit = DescentFit {
+            a: fa,
+            b: fb,
+            cov: [chi2 * sbb / det, -chi2 * sab / det, chi2 * saa / det],
+        };
         self.rms_m = (ss / m.max(1) as f64).sqrt();
-        self.k = k;
-        self.k_sd = (chi2 / normal).sqrt();
         self.fitted = true;
     }
 
-    /// Horizontal position now, the observed velocity and their covariances, from the recent
-    /// fixes with positions: ((e, n), (ve, vn), var_pos, var_vel) per axis as (ee, en, nn).
-    #[allow(clippy::type_complexity)]
-    fn drift(&self, now_s: f64) -> Option<((f64, f64), (f64, f64), [f64; 3], [f64; 3])> {
-        let recent: Vec<(f64, f64, f64)> = self
-            .kept
-            .iter()
-            .rev()
-            .take_while(|p| now_s - p.t_s <= DRIFT_WINDOW_S)
-            .filter_map(|p| p.en.map(|(e, n)| (p.t_s, e, n)))
-            .collect();
-        let n = recent.len();
-        if n == 0 {
-            return None;
-        }
-        let nf = n as f64;
-        let mt = recent.iter().map(|p| p.0).sum::<f64>() / nf;
-        let me = recent.iter().map(|p| p.1).sum::<f64>() / nf;
-        let mn = recent.iter().map(|p| p.2).sum::<f64>() / nf;
-        let sxx: f64 = recent.iter().map(|p| (p.0 - mt).powi(2)).sum();
-        if n < 3 || sxx <= 0.0 {
-            let floor = noise_floor_m(self.kept.last().map_or(0.0, |p| p.depth_m));
-            let f2 = floor * floor;
-            return Some(((me, mn), (0.0, 0.0), [f2, 0.0, f2], [0.0; 3]));
-        }
-        let ve = recent.iter().map(|p| (p.0 - mt) * (p.1 - me)).sum::<f64>() / sxx;
-        let vn = recent.iter().map(|p| (p.0 - mt) * (p.2 - mn)).sum::<f64>() / sxx;
-        let (mut cee, mut cen, mut cnn) = (0.0, 0.0, 0.0);
-        for p in &recent {
-            let re = p.1 - (me + ve * (p.0 - mt));
-            let rn = p.2 - (mn + vn * (p.0 - mt));
-            cee += re * re;
-            cen += re * rn;
-            cnn += rn * rn;
-        }
-        let dof = (nf - 2.0).max(1.0);
-        let res = [cee / dof, cen / dof, cnn / dof];
-        let at = now_s - mt;
-        let pos = (me + ve * at, mn + vn * at);
-        let var_pos = [
-            res[0] * (1.0 / nf + at * at / sxx),
-            res[1] * (1.0 / nf + at * at / sxx),
-            res[2] * (1.0 / nf + at * at / sxx),
-        ];
-        let var_vel = [res[0] / sxx, res[1] / sxx, res[2] / sxx];
-        Some((pos, (ve, vn), var_pos, var_vel))
+    /// The fitted landing time's standard deviation, s (fit and a fix's noise at the seabed).
+    fn landing_sd_s(&self) -> f64 {
+        let (a, b) = self.table.at(self.nominal.seabed_m);
+        let c = self.fit.cov;
+        let var = a * a * c[0] - 2.0 * a * b * c[1] + b * b * c[2];
+        let v_land = self.fitted_speed_m_s(self.nominal.seabed_m);
+        let noise = noise_floor_m(self.nominal.seabed_m) / v_land.max(1e-3);
+        var.max(0.0).sqrt().hypot(noise)
     }
 
     /// Recomputes the estimate after the last fix at `now_s`.
     fn predict(&mut self, now_s: f64) {
         let nominal = &self.nominal;
-        let settings = &self.settings;
         let s0 = nominal.drag_scale;
-        let k = self.k;
+        let eta = self.fitted_landing_s();
+        let k = self.time_scale();
+        let (a, b) = self.table.at(nominal.seabed_m);
+        let c = self.fit.cov;
+        let sd_fit = (a * a * c[0] - 2.0 * a * b * c[1] + b * b * c[2])
+            .max(0.0)
+            .sqrt();
+        let drag = s0 / (k * k);
         let mut e = Estimate {
-            drag_scale: Some(s0 / (k * k)),
-            drag_scale_sd: Some(2.0 * s0 * self.k_sd / (k * k * k)),
+            drag_scale: Some(drag),
+            drag_scale_sd: Some(2.0 * drag * sd_fit / eta.max(1.0)),
             fitted: self.fitted,
             rms_m: self.fitted.then_some(self.rms_m),
+            release_cmd_t_s: self.release_cmd_t_s,
             ..Estimate::default()
         };
         if let Some(td) = self.touchdown {
@@ -798,60 +666,130 @@ impl Estimator {
             e.subsidence_mm = Some(td.subsidence_mm);
             e.landing_east_m = td.east_m;
             e.landing_north_m = td.north_m;
-            self.estimate = e;
+        } else {
+            let v_land = self.fitted_speed_m_s(nominal.seabed_m);
+            let sd = self.landing_sd_s();
+            e.eta_s = Some(eta);
+            e.eta_p5_s = Some(eta - Z95 * sd);
+            e.eta_p95_s = Some(eta + Z95 * sd);
+            e.landing_velocity_m_s = Some(v_land);
+            e.subsidence_mm = Some(self.settings.subsidence_mm(v_land));
+            if let Some(drift) = place::observed(&self.kept, now_s) {
+                let profile = nominal
+                    .drift_at(nominal.landing_s)
+                    .zip(nominal.drift_at(k * now_s))
+                    .map(|(end, now)| ((end.0 - now.0) / k, (end.1 - now.1) / k));
+                let (p, ellipse) = place::project(&drift, eta - now_s, profile, sd);
+                e.landing_east_m = Some(p.0);
+                e.landing_north_m = Some(p.1);
+                e.ellipse = Some(ellipse);
+            }
+        }
+        self.predict_ascent(&mut e, now_s);
+        self.estimate = e;
+    }
+
+    /// The surfacing part of the estimate (module docs of [`super::ascent`]).
+    fn predict_ascent(&self, e: &mut Estimate, now_s: f64) {
+        let Some(nom) = &self.ascent else {
+            return;
+        };
+        let prior_sd = 0.5 * self.settings.prior_drag_scale_rel * nom.surface_s;
+        if let Some(fit) = self.ascent_fit {
+            e.liftoff_t_s = Some(fit.t0_s);
+            e.ascent_scale = Some(fit.k);
+        } else if let Some((_, t0)) = self.liftoff {
+            e.liftoff_t_s = Some(t0);
+        }
+        if let Some((t, en)) = self.surfaced {
+            e.eta_surface_s = Some(t);
+            e.eta_surface_p5_s = Some(t);
+            e.eta_surface_p95_s = Some(t);
+            e.surface_east_m = en.map(|p| p.0);
+            e.surface_north_m = en.map(|p| p.1);
             return;
         }
-        let eta = nominal.landing_s / k;
-        let v_land = nominal.landing_velocity_m_s * k;
-        let sd_fit = nominal.landing_s * self.k_sd / (k * k);
-        let sd_noise = noise_floor_m(nominal.seabed_m) / v_land.max(1e-3);
-        let sd = sd_fit.hypot(sd_noise);
-        e.eta_s = Some(eta);
-        e.eta_p5_s = Some(eta - Z95 * sd);
-        e.eta_p95_s = Some(eta + Z95 * sd);
-        e.landing_velocity_m_s = Some(v_land);
-        e.subsidence_mm = Some(settings.subsidence_mm(v_land));
-        let remaining = (eta - now_s).max(0.0);
-        if let Some((pos, vel, var_pos, var_vel)) = self.drift(now_s) {
-            let profile = nominal
-                .drift_at(nominal.landing_s)
-                .zip(nominal.drift_at(k * now_s))
-                .map(|(end, now)| ((end.0 - now.0) / k, (end.1 - now.1) / k));
-            let ahead = profile.unwrap_or((vel.0 * remaining, vel.1 * remaining));
-            let r2 = remaining * remaining;
-            let mut cov = [
-                var_pos[0] + var_vel[0] * r2,
-                var_pos[1] + var_vel[1] * r2,
-                var_pos[2] + var_vel[2] * r2,
-            ];
-            // The drift rate at the end times the time's uncertainty.
-            let rate = if remaining > 0.0 {
-                (ahead.0 / remaining, ahead.1 / remaining)
-            } else {
-                vel
-            };
-            let s2 = sd * sd;
-            cov[0] += rate.0 * rate.0 * s2;
-            cov[1] += rate.0 * rate.1 * s2;
-            cov[2] += rate.1 * rate.1 * s2;
-            if profile.is_some() {
-                // Disagreement between the profile and the observed drift over the time left.
-                let de = vel.0 * remaining - ahead.0;
-                let dn = vel.1 * remaining - ahead.1;
-                cov[0] += de * de;
-                cov[1] += de * dn;
-                cov[2] += dn * dn;
+        let landing = e.landing_east_m.zip(e.landing_north_m);
+        let (eta, sd) = match (self.ascent_fit, self.liftoff, self.release_cmd_t_s) {
+            (Some(fit), Some((first, _)), _) => {
+                let (eta, sd) = fit.surfacing_s(nom);
+                let rising = &self.kept[first.min(self.kept.len())..];
+                if let Some(drift) = place::observed(rising, now_s) {
+                    let k = fit.k;
+                    let profile = nom
+                        .drift_at(nom.surface_s)
+                        .zip(nom.drift_at(k * (now_s - fit.t0_s)))
+                        .map(|(end, now)| ((end.0 - now.0) / k, (end.1 - now.1) / k));
+                    let (p, ellipse) = place::project(&drift, eta - now_s, profile, sd);
+                    e.surface_east_m = Some(p.0);
+                    e.surface_north_m = Some(p.1);
+                    e.surface_ellipse = Some(ellipse);
+                }
+                (eta, sd)
             }
-            e.landing_east_m = Some(pos.0 + ahead.0);
-            e.landing_north_m = Some(pos.1 + ahead.1);
-            e.ellipse = Some(Ellipse::from_covariance(cov[0], cov[1], cov[2]));
+            (None, Some((_, t0)), _) => (t0 + nom.surface_s, prior_sd),
+            (None, None, Some(cmd)) if self.touchdown.is_some() => {
+                let start = cmd.max(now_s.min(cmd + self.settings.release_alarm_s));
+                (start + nom.surface_s, prior_sd)
+            }
+            _ => return,
+        };
+        if e.surface_east_m.is_none()
+            && let Some((le, ln)) = landing
+        {
+            let (de, dn) = nom.drift_at(nom.surface_s).unwrap_or((0.0, 0.0));
+            e.surface_east_m = Some(le + de);
+            e.surface_north_m = Some(ln + dn);
         }
-        self.estimate = e;
+        e.eta_surface_s = Some(eta);
+        e.eta_surface_p5_s = Some(eta - Z95 * sd);
+        e.eta_surface_p95_s = Some(eta + Z95 * sd);
+    }
+
+    /// Sets the state after a touchdown.
+    fn landed(&mut self, td: Touchdown) {
+        self.touchdown = Some(td);
+        self.state = if self.release_cmd_t_s.is_some() {
+            State::Releasing
+        } else {
+            State::Landed
+        };
+    }
+
+    /// A sparse fix at the seabed depth within its noise (module docs); true when it landed.
+    fn sparse_touchdown(&mut self) -> bool {
+        let n = self.kept.len();
+        if n < 2 {
+            return false;
+        }
+        let (last, prev) = (self.kept[n - 1], self.kept[n - 2]);
+        let seabed = self.nominal.seabed_m;
+        let sigma = last.sigma_m.max(noise_floor_m(seabed));
+        if last.t_s - prev.t_s < SPARSE_GAP_S || last.depth_m < seabed - 2.0 * sigma {
+            return false;
+        }
+        let predicted = self.estimate.eta_s.unwrap_or(last.t_s);
+        let t_land = predicted.clamp(prev.t_s, last.t_s);
+        let v = if t_land > prev.t_s && last.depth_m > prev.depth_m {
+            ((last.depth_m.min(seabed) - prev.depth_m) / (t_land - prev.t_s))
+                .min(self.fitted_speed_m_s(seabed) * 2.0)
+        } else {
+            self.fitted_speed_m_s(seabed)
+        };
+        self.landed(Touchdown {
+            t_s: t_land,
+            depth_m: last.depth_m,
+            velocity_m_s: v,
+            east_m: last.en.map(|p| p.0),
+            north_m: last.en.map(|p| p.1),
+            subsidence_mm: self.settings.subsidence_mm(v),
+        });
+        true
     }
 
     /// Looks for the lander at rest in the last fixes (module docs); sets the state.
     fn detect_touchdown(&mut self) {
-        if self.touchdown.is_some() {
+        if self.touchdown.is_some() || self.sparse_touchdown() {
             return;
         }
         let Some(last) = self.kept.last().copied() else {
@@ -867,18 +805,17 @@ impl Estimator {
         }
         let window = &self.kept[start..];
         if window.len() < n_min || last.t_s - window[0].t_s < STILL_WINDOW_S * 0.5 {
-            self.state_from_motion();
+            self.state = State::Descending;
             return;
         }
         let Some((slope, se)) = slope_m_s(window) else {
             return;
         };
-        // Still: moving at less than half the fitted descent speed, with two standard errors
+        // Still: moving at less than half the fitted landing speed, with two standard errors
         // to spare.
-        let v_ref = self.nominal.landing_velocity_m_s * self.k;
-        let still = slope.abs() + 2.0 * se < 0.5 * v_ref;
-        if !still {
-            self.state_from_motion();
+        let v_ref = self.fitted_speed_m_s(self.nominal.seabed_m);
+        if slope.abs() + 2.0 * se >= 0.5 * v_ref {
+            self.state = State::Descending;
             return;
         }
         let mut depths: Vec<f64> = window.iter().map(|p| p.depth_m).collect();
@@ -907,12 +844,10 @@ impl Estimator {
                 let n = before.len() as f64;
                 let mt = before.iter().map(|p| p.t_s).sum::<f64>() / n;
                 let mz = before.iter().map(|p| p.depth_m).sum::<f64>() / n;
-                {
-                    let earliest = before.last().map_or(reached, |p| p.t_s);
-                    ((mt + (bottom - mz) / v).clamp(earliest, last.t_s), v)
-                }
+                let earliest = before.last().map_or(reached, |p| p.t_s);
+                ((mt + (bottom - mz) / v).clamp(earliest, last.t_s), v)
             }
-            _ => (reached, self.nominal.landing_velocity_m_s * self.k),
+            _ => (reached, v_ref),
         };
         let mut at_rest: Vec<(f64, f64)> = self.kept[first..]
             .iter()
@@ -922,16 +857,11 @@ impl Estimator {
         if at_rest.is_empty() {
             at_rest.extend(last.en);
         }
-        let (east, north) = if at_rest.is_empty() {
-            (None, None)
-        } else {
-            let n = at_rest.len() as f64;
-            (
-                Some(at_rest.iter().map(|p| p.0).sum::<f64>() / n),
-                Some(at_rest.iter().map(|p| p.1).sum::<f64>() / n),
-            )
+        let mean = |f: fn(&(f64, f64)) -> f64| {
+            (!at_rest.is_empty()).then(|| at_rest.iter().map(f).sum::<f64>() / at_rest.len() as f64)
         };
-        self.touchdown = Some(Touchdown {
+        let (east, north) = (mean(|p| p.0), mean(|p| p.1));
+        self.landed(Touchdown {
             t_s: t_land,
             depth_m: bottom,
             velocity_m_s: v_land,
@@ -939,14 +869,82 @@ impl Estimator {
             north_m: north,
             subsidence_mm: self.settings.subsidence_mm(v_land),
         });
-        self.state = State::Landed;
     }
 
-    /// Descending unless landed.
-    fn state_from_motion(&mut self) {
-        if self.state != State::Landed {
-            self.state = State::Descending;
+    /// Looks for the lift-off in the last fixes after the touchdown (module docs of
+    /// [`super::ascent`]).
+    fn detect_liftoff(&mut self) {
+        let Some(td) = self.touchdown else {
+            return;
+        };
+        let n = self.kept.len();
+        let recent: Vec<(f64, f64)> = self.kept[n.saturating_sub(ascent::LIFTOFF_FIXES)..]
+            .iter()
+            .map(|p| (p.t_s, p.depth_m))
+            .collect();
+        if !ascent::lifted_off(&recent, td.depth_m) {
+            return;
         }
+        let limit = td.depth_m - 3.0 * noise_floor_m(td.depth_m);
+        let mut first = n;
+        while first > 0 && self.kept[first - 1].depth_m < limit && self.kept[first - 1].t_s > td.t_s
+        {
+            first -= 1;
+        }
+        let on_bottom = if first > 0 {
+            self.kept[first - 1].t_s
+        } else {
+            td.t_s
+        };
+        let first_rising = self.kept_time(first, on_bottom);
+        let t0_min = self
+            .release_cmd_t_s
+            .map_or(on_bottom, |c| on_bottom.max(c))
+            .min(first_rising);
+        self.liftoff = Some((first, t0_min));
+        self.state = State::Ascending;
+        self.refit_ascent();
+        self.detect_surfaced();
+    }
+
+    /// Refits the ascent to the fixes since the lift-off.
+    fn refit_ascent(&mut self) {
+        let (Some(nom), Some((first, t0_min)), Some(td)) =
+            (&self.ascent, self.liftoff, self.touchdown)
+        else {
+            return;
+        };
+        let rising: Vec<Rising> = self.kept[first.min(self.kept.len())..]
+            .iter()
+            .map(|p| Rising {
+                t_s: p.t_s,
+                depth_m: p.depth_m,
+                sigma_m: p.sigma_m,
+            })
+            .collect();
+        let t0_max = rising.first().map_or(t0_min, |p| p.t_s).max(t0_min);
+        let start = self.ascent_fit.map_or((1.0, t0_min), |f| (f.k, f.t0_s));
+        if let Some(f) = ascent::fit(nom, td.depth_m, &rising, (t0_min, t0_max), start) {
+            self.ascent_fit = Some(f);
+        }
+    }
+
+    /// A rising fix at the surface is the surfacing.
+    fn detect_surfaced(&mut self) {
+        let n = self.kept.len();
+        let Some(last) = self.kept.last().copied() else {
+            return;
+        };
+        if self.state != State::Ascending || last.depth_m > SURFACED_M {
+            return;
+        }
+        let prev = if n >= 2 { self.kept[n - 2].t_s } else { last.t_s };
+        let predicted = match (self.ascent_fit, &self.ascent) {
+            (Some(f), Some(nom)) => f.surfacing_s(nom).0,
+            _ => last.t_s,
+        };
+        self.surfaced = Some((predicted.clamp(prev, last.t_s), last.en));
+        self.state = State::Surfaced;
     }
 }
 
@@ -1115,15 +1113,6 @@ mod tests {
         let east = est.landing_east_m.expect("east");
         assert!((east - 0.2 * eta).abs() < 5.0, "{east} vs {}", 0.2 * eta);
         assert!(est.ellipse.expect("ellipse").semi_major_m > 0.0);
-    }
-
-    #[test]
-    fn ellipse_axes_and_bearing() {
-        let e = Ellipse::from_covariance(4.0, 0.0, 1.0);
-        assert!((e.semi_major_m - (CHI2_2_95 * 4.0).sqrt()).abs() < 1e-9);
-        assert!((e.bearing_deg - 90.0).abs() < 1e-9, "{}", e.bearing_deg);
-        let n = Ellipse::from_covariance(1.0, 0.0, 9.0);
-        assert!(n.bearing_deg.abs() < 1e-9 || (n.bearing_deg - 180.0).abs() < 1e-9);
     }
 
     #[test]

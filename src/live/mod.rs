@@ -1,19 +1,24 @@
-//! Live descent tracking (issue 10): follow the lander on the ship's USBL feed and re-predict
-//! its landing.
+//! Live tracking of the whole dive: follow the lander on the ship's USBL feed or the deck box's
+//! ranges, re-predict its landing, then its lift-off and surfacing.
 //!
 //! ```text
-//! source thread ──lines──► [raw log] ──► sentence::parse ──► Track ──► Estimator ──► view
-//!  (udp/tcp/serial/          every line    pure, counted     drop time,   refit, ETA,   json/text/
-//!   follow/replay)           recorded      rejections        outliers     landing, alarms  tui
+//! source threads ──lines──► [raw log] ──► sentence::parse ──► Track ──► Estimator ──► view
+//!  (udp/tcp/serial/          every line    pure, counted     per beacon:  refit, ETA,   json/text/
+//!   follow/replay)           recorded      rejections        drop, outliers  ascent, alarms  tui
 //! ```
 //!
-//! [`sentence`], [`track`] and [`estimate`] are pure; [`session::Session`] ties them together
-//! for one stream; [`source`] and [`record`] are the thin I/O shells.
+//! [`sentence`] is the pure parser (ship data); [`track`], [`estimate`] (with [`nominal`],
+//! [`place`], [`ascent`], [`state`]), [`range`] and [`session::Session`] are the pure work;
+//! [`source`] and [`record`] are the thin I/O shells.
 
+pub mod ascent;
 pub mod estimate;
+pub mod nominal;
+pub mod place;
 pub mod record;
 pub mod sentence;
 pub mod session;
 pub mod source;
+pub mod state;
 pub mod synth;
 pub mod track;
