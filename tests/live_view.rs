@@ -14,10 +14,10 @@ fn view_after(lines: usize, color: bool) -> LiveView {
     let m = lander::mission::embedded();
     let s = Session::new(&m, &m.design, m.site.depth_m, None).expect("lands");
     let spec = SourceSpec::Replay {
-        path: REPLAY.into(),
+        paths: vec![REPLAY.into()],
         speed: 0.0,
     };
-    let mut v = LiveView::new(s, &spec, color);
+    let mut v = LiveView::new(s, &[spec], color);
     let text = std::fs::read_to_string(REPLAY).expect("replay");
     for l in text.lines().take(lines) {
         v.line(l.as_bytes());

@@ -13,6 +13,7 @@ use super::args::DesignArgs;
 use super::{CliError, EXIT_OK};
 use crate::live::estimate::State;
 use crate::live::record::Recording;
+use crate::live::sentence::OperatorEvent;
 use crate::live::session::{self, Report, Session, format_utc, parse_drop_time};
 use crate::live::source::{self, Event, LineSplitter, SourceSpec};
 
@@ -28,9 +29,10 @@ pub enum LiveFormat {
     Text,
 }
 
-/// Where the feed comes from: exactly one.
+/// Where the feed comes from: one source, or a deck box on `--serial` with the ship's GGA on
+/// `--udp` or `--tcp`.
 #[derive(Debug, Clone, Args)]
-#[command(group(ArgGroup::new("source").required(true).multiple(false)
+#[command(group(ArgGroup::new("source").required(true).multiple(true)
     .args(["udp", "tcp", "serial", "follow", "replay"])))]
 pub struct SourceArgs {
     /// Listen for UDP datagrams on ADDR:PORT (e.g. 127.0.0.1:4001).
@@ -48,9 +50,10 @@ pub struct SourceArgs {
     /// Follow a file another program appends to.
     #[arg(long, value_name = "FILE")]
     pub follow: Option<PathBuf>,
-    /// Replay a recorded feed at --speed times real time from its own timestamps.
-    #[arg(long, value_name = "FILE")]
-    pub replay: Option<PathBuf>,
+    /// Replay recorded feeds at --speed times real time from their own timestamps; several
+    /// files (a deck box's log and the ship's GPS log) are merged by time.
+    #[arg(long, value_name = "FILE", num_args = 1..)]
+    pub replay: Vec<PathBuf>,
     /// Speed of --replay: 1 real time, 0 as fast as possible (0-100000).
     #[arg(
         long,
@@ -62,8 +65,8 @@ pub struct SourceArgs {
 }
 
 impl SourceArgs {
-    /// The source, checked.
-    pub fn spec(&self) -> Result<SourceSpec, CliError> {
+    /// The sources, checked.
+    pub fn spec(&self) -> Result<Vec<SourceSpec>, CliError> {
         if !(self.speed.is_finite() && (0.0..=100_000.0).contains(&self.speed)) {
             return Err(CliError::Usage(format!(
                 "--speed {}: must be a number from 0 (as fast as possible) to 100000",
@@ -76,27 +79,44 @@ impl SourceArgs {
                 self.baud
             )));
         }
-        Ok(if let Some(a) = &self.udp {
-            SourceSpec::Udp(a.clone())
-        } else if let Some(a) = &self.tcp {
-            SourceSpec::Tcp(a.clone())
-        } else if let Some(d) = &self.serial {
-            SourceSpec::Serial {
+        let mut specs = Vec::new();
+        if let Some(d) = &self.serial {
+            specs.push(SourceSpec::Serial {
                 device: d.clone(),
                 baud: self.baud,
-            }
-        } else if let Some(p) = &self.follow {
-            SourceSpec::Follow(p.clone())
-        } else if let Some(p) = &self.replay {
-            SourceSpec::Replay {
-                path: p.clone(),
+            });
+        }
+        if let Some(a) = &self.udp {
+            specs.push(SourceSpec::Udp(a.clone()));
+        }
+        if let Some(a) = &self.tcp {
+            specs.push(SourceSpec::Tcp(a.clone()));
+        }
+        if let Some(p) = &self.follow {
+            specs.push(SourceSpec::Follow(p.clone()));
+        }
+        if !self.replay.is_empty() {
+            specs.push(SourceSpec::Replay {
+                paths: self.replay.clone(),
                 speed: self.speed,
-            }
-        } else {
+            });
+        }
+        let combined = specs.len() == 2
+            && self.serial.is_some()
+            && (self.udp.is_some() || self.tcp.is_some());
+        if specs.is_empty() {
             return Err(CliError::Usage(
                 "give a source: --udp, --tcp, --serial, --follow or --replay".into(),
             ));
-        })
+        }
+        if specs.len() > 1 && !combined {
+            return Err(CliError::Usage(
+                "give one source, or --serial (the deck box) with --udp or --tcp (the ship's GGA); \
+                 --replay takes several files"
+                    .into(),
+            ));
+        }
+        Ok(specs)
     }
 }
 
@@ -113,6 +133,14 @@ pub struct LiveArgs {
     /// `d` in the live view).
     #[arg(long, value_name = "HH:MM:SS")]
     pub drop_time: Option<String>,
+    /// UTC time the release command was sent, HH:MM:SS (or `r` in the live view). Default:
+    /// none; the lift-off is then found from the fixes alone.
+    #[arg(long, value_name = "HH:MM:SS")]
+    pub release_at: Option<String>,
+    /// The lander's beacon (transponder) id, e.g. B01 or RNG12.00 for a deck box's release on
+    /// 12 kHz. Default: `[live] beacon`, else the first beacon heard.
+    #[arg(long, value_name = "ID")]
+    pub beacon: Option<String>,
     /// Record every raw line and every accepted fix (a dive log) in this folder; an existing
     /// recording is never overwritten (a new name is chosen).
     #[arg(long, value_name = "DIR")]
@@ -158,10 +186,12 @@ fn session(design: &DesignArgs, drop_time: Option<&str>) -> Result<Session, CliE
     Session::new(&r.mission, &r.design, r.depth_m, drop).map_err(CliError::Usage)
 }
 
-/// The header comments of a dive log written from a feed.
+/// The header comments of a dive log written from a feed: what it is, the drop, and the
+/// `# dive:` line (design and site) that `lander calibrate` reads for several dives.
 fn header(s: &Session, what: &str) -> Vec<String> {
     vec![
         format!("lander {what}: accepted USBL fixes of one descent"),
+        s.dive_line(),
         format!(
             "drop (UTC): {}",
             s.track()
@@ -176,19 +206,46 @@ fn header(s: &Session, what: &str) -> Vec<String> {
 pub fn run(a: &LiveArgs) -> Result<ExitCode, CliError> {
     let spec = a.source.spec()?;
     let mut s = session(&a.design, a.drop_time.as_deref())?;
-    let (raw, mut log) = match &a.record {
+    let release = a
+        .release_at
+        .as_deref()
+        .map(|t| parse_drop_time(t).map_err(|e| CliError::Usage(e.replace("--drop-time", "--release-at"))))
+        .transpose()?;
+    if let Some(b) = &a.beacon
+        && (b.trim().is_empty() || b.len() > 64)
+    {
+        return Err(CliError::Usage(format!(
+            "--beacon `{b}`: a beacon id of 1 to 64 characters"
+        )));
+    }
+    s.set_beacon(a.beacon.clone());
+    if let Some(t) = release {
+        s.release_at(t);
+    }
+    let (raw, mut log, mut events) = match &a.record {
         Some(dir) => {
-            let r = Recording::open(dir, a.append, &header(&s, "live")).map_err(CliError::Usage)?;
-            (Some(r.raw), Some((r.log, r.errors)))
+            let mut r =
+                Recording::open(dir, a.append, &header(&s, "live")).map_err(CliError::Usage)?;
+            // What the operator said on the command line goes in the raw log first, so every
+            // follower of the recording sees it.
+            let drop = a.drop_time.as_deref().map(parse_drop_time).transpose();
+            if let Ok(Some(t)) = drop {
+                r.raw.write_line(OperatorEvent::Drop(t).line().as_bytes());
+            }
+            if let Some(t) = release {
+                r.raw.write_line(OperatorEvent::Release(t).line().as_bytes());
+            }
+            let events = r.raw.try_clone().map_err(CliError::Usage)?;
+            (Some(r.raw), Some((r.log, r.errors)), Some(events))
         }
-        None => (None, None),
+        None => (None, None, None),
     };
-    let feed = source::start(&spec, raw).map_err(CliError::Usage)?;
+    let feed = source::start_all(&spec, raw).map_err(CliError::Usage)?;
     let format = match a.format {
         LiveFormat::Tui if std::io::stdout().is_terminal() => {
             let color =
                 super::tui::colors_allowed(a.no_color, std::env::var_os("NO_COLOR").as_deref());
-            return crate::tui::live::run(s, feed, &spec, log, color)
+            return crate::tui::live::run(s, feed, &spec, log, events.take(), color)
                 .map(|()| ExitCode::from(EXIT_OK))
                 .map_err(|e| CliError::Output(format!("live view: {e}")));
         }
@@ -203,7 +260,7 @@ pub fn run(a: &LiveArgs) -> Result<ExitCode, CliError> {
     })
     .ok();
     let mut out = std::io::stdout().lock();
-    let live = spec.is_live();
+    let live = spec.iter().any(SourceSpec::is_live);
     let mut last_accepted = Instant::now();
     let mut silence_reported = false;
     loop {
@@ -245,6 +302,8 @@ pub fn run(a: &LiveArgs) -> Result<ExitCode, CliError> {
                 };
                 if let (Some(f), Some((log, _))) = (report.fix.as_ref(), log.as_mut())
                     && f.accepted()
+                    && s.beacon() == Some(report.beacon.as_str())
+                    && matches!(report.state, State::Descending | State::Stalled)
                     && let Some(t) = f.t_s
                 {
                     log.write_line(format!("{t:.2},{:.2}", f.depth_m.max(0.0)).as_bytes());
@@ -302,6 +361,9 @@ pub fn text_line(s: &Session, r: &Report) -> String {
     if let Some(t) = fix.and_then(|f| f.t_s) {
         line.push_str(&format!(" T+{}", hms(t)));
     }
+    if !r.beacon.is_empty() {
+        line.push_str(&format!(" {}", r.beacon));
+    }
     if let Some(f) = fix {
         line.push_str(&format!(" {:7.1} m", f.depth_m));
         if let (Some(e), Some(n)) = (f.east_m, f.north_m) {
@@ -309,7 +371,11 @@ pub fn text_line(s: &Session, r: &Report) -> String {
         }
     }
     if let Some((_, why)) = &r.rejected {
-        line.push_str(&format!("  ✗ rejected: {why}"));
+        if r.before_drop {
+            line.push_str(&format!("  · {why}"));
+        } else {
+            line.push_str(&format!("  ✗ rejected: {why}"));
+        }
         return line;
     }
     line.push_str(&format!("  {}", r.state.word()));
@@ -318,7 +384,7 @@ pub fn text_line(s: &Session, r: &Report) -> String {
         let clock = s.utc_of(eta).map(|u| format_utc(u)[..8].to_string());
         let now = fix.and_then(|f| f.t_s).unwrap_or(0.0);
         match (r.state, clock) {
-            (State::Landed, Some(c)) => {
+            (State::Landed | State::Releasing | State::Ascending | State::Surfaced, Some(c)) => {
                 line.push_str(&format!("  landed {c} (T+{})", hms(eta)));
             }
             (_, Some(c)) => line.push_str(&format!("  ETA {c} in {}", hms(eta - now))),
@@ -339,6 +405,27 @@ pub fn text_line(s: &Session, r: &Report) -> String {
         if let Some(el) = e.ellipse {
             line.push_str(&format!(" ±{:.0} m", el.semi_major_m));
         }
+    }
+    if let Some(t0) = e.liftoff_t_s {
+        line.push_str(&format!("  lift-off T+{}", hms(t0)));
+    } else if let Some(cmd) = e.release_cmd_t_s {
+        line.push_str(&format!("  release sent T+{}", hms(cmd)));
+    }
+    if let Some(up) = e.eta_surface_s {
+        let clock = s.utc_of(up).map_or_else(|| format!("T+{}", hms(up)), |u| format_utc(u)[..8].to_string());
+        let word = if r.state == State::Surfaced { "surfaced" } else { "surfaces" };
+        line.push_str(&format!("  {word} {clock}"));
+        if let (Some(p5), Some(p95)) = (e.eta_surface_p5_s, e.eta_surface_p95_s)
+            && p95 > p5
+        {
+            line.push_str(&format!(" (p5-p95 T+{}-{})", hms(p5), hms(p95)));
+        }
+        if let (Some(se), Some(sn)) = (e.surface_east_m, e.surface_north_m) {
+            line.push_str(&format!(" at E {se:.0} N {sn:.0}"));
+        }
+    }
+    if let Some(k) = e.ascent_scale {
+        line.push_str(&format!("  ascent ×{k:.2}"));
     }
     for alarm in &r.alarms {
         line.push_str(&format!("  {}", alarm.describe()));
@@ -379,6 +466,32 @@ fn summary_text(s: &session::Summary, dropped: u64, errors: u64) -> String {
         }
     } else if let Some(eta) = s.eta_s {
         out.push_str(&format!("\n  predicted landing T+{}", hms(eta)));
+    }
+    if let Some(t0) = s.liftoff_t_s {
+        out.push_str(&format!("\n  lift-off T+{}", hms(t0)));
+        if let Some(k) = s.ascent_scale {
+            out.push_str(&format!(", ascent ×{k:.3} the planned speed"));
+        }
+    } else if let Some(cmd) = s.release_cmd_t_s {
+        out.push_str(&format!("\n  release sent T+{}, no lift-off seen", hms(cmd)));
+    }
+    if let Some(up) = s.eta_surface_s {
+        let word = if s.state == State::Surfaced { "surfaced" } else { "predicted surfacing" };
+        out.push_str(&format!("\n  {word} T+{}", hms(up)));
+        if let (Some(e), Some(n)) = (s.surface_east_m, s.surface_north_m) {
+            out.push_str(&format!(", E {e:.0} N {n:.0} m of the drop point"));
+        }
+    }
+    if s.beacons.len() > 1 {
+        let list: Vec<String> = s
+            .beacons
+            .iter()
+            .map(|b| format!("{} {} fixes ({} accepted, {})", b.beacon, b.fixes, b.accepted, b.state.word()))
+            .collect();
+        out.push_str(&format!("\n  beacons: {}", list.join("; ")));
+    }
+    if !s.alarms.is_empty() {
+        out.push_str(&format!("\n  alarms: {}", s.alarms.join(", ")));
     }
     if let Some(d) = s.drag_scale {
         out.push_str(&format!(

@@ -66,6 +66,8 @@ pub const STILL_MIN_FIXES: usize = 20;
 pub const SPARSE_GAP_S: f64 = 60.0;
 /// A rising lander this close to the surface, m, has surfaced (the drop test's [`SURFACE_M`]).
 pub const SURFACED_M: f64 = SURFACE_M;
+/// Rising fixes before the ascent is refitted (until then: the plan from the lift-off).
+pub const MIN_ASCENT_FIXES: usize = 5;
 /// Most accepted fixes kept; past it every other one is dropped (memory stays bounded).
 pub const MAX_STORED: usize = 200_000;
 /// One-sided normal quantile of 95 % (p5 and p95 are ±1.645 σ).
@@ -742,7 +744,7 @@ impl Estimator {
             e.surface_north_m = Some(ln + dn);
         }
         e.eta_surface_s = Some(eta);
-        e.eta_surface_p5_s = Some(eta - Z95 * sd);
+        e.eta_surface_p5_s = Some((eta - Z95 * sd).max(now_s.min(eta)));
         e.eta_surface_p95_s = Some(eta + Z95 * sd);
     }
 
@@ -922,6 +924,9 @@ impl Estimator {
                 sigma_m: p.sigma_m,
             })
             .collect();
+        if rising.len() < MIN_ASCENT_FIXES {
+            return;
+        }
         let t0_max = rising.first().map_or(t0_min, |p| p.t_s).max(t0_min);
         let start = self.ascent_fit.map_or((1.0, t0_min), |f| (f.k, f.t0_s));
         if let Some(f) = ascent::fit(nom, td.depth_m, &rising, (t0_min, t0_max), start) {

@@ -18,6 +18,7 @@ pub mod place;
 pub mod record;
 pub mod sentence;
 pub mod session;
+pub mod sound;
 pub mod source;
 pub mod state;
 pub mod synth;

@@ -37,6 +37,19 @@ impl LineFile {
         }
     }
 
+    /// A second handle on the same append-only file (another reader's, or the operator's
+    /// events), sharing the count of failed writes.
+    pub fn try_clone(&self) -> Result<LineFile, String> {
+        Ok(LineFile {
+            file: self
+                .file
+                .try_clone()
+                .map_err(|e| format!("{}: {e}", self.path.display()))?,
+            path: self.path.clone(),
+            errors: self.errors.clone(),
+        })
+    }
+
     /// Where it writes.
     pub fn path(&self) -> &Path {
         &self.path

@@ -86,6 +86,8 @@ pub enum FixKind {
     Pevossb,
     /// A `time,depth_m` CSV row.
     Csv,
+    /// A deck box's slant range turned into a depth (with the ship's position).
+    Range,
 }
 
 /// One position of the lander.
@@ -130,8 +132,138 @@ pub enum Sentence {
         /// Seconds per unit of the time column.
         seconds_per_unit: f64,
     },
+    /// A deck box's range reply (`RNG:`).
+    Range(RangeReply),
+    /// An operator's event written in a recording by `lander live` (`# lander: …`).
+    Operator(OperatorEvent),
     /// A blank line or a `#` comment: nothing to count.
     Blank,
+}
+
+/// One range reply of an EdgeTech-style deck box, as a logger writes it:
+/// `YYYY-MM-DD HH:MM:SS.ffffff RNG: TX = 12.00 RX = 12.00 TIME = 6.8375`. The reply is split on
+/// single spaces from `RNG:` on: field 3 the transmit frequency, field 6 the receive frequency
+/// (kHz), field 9 the two-way travel time (s) or `--.---` (no reply) — the layout
+/// ob_inst_survey's `ranging_surv_stream.py` reads.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct RangeReply {
+    /// UTC time of day of the logger's stamp, s.
+    pub time_of_day_s: f64,
+    /// Transmit frequency, kHz.
+    pub tx_khz: f64,
+    /// Receive frequency, kHz (which release answered).
+    pub rx_khz: f64,
+    /// Two-way travel time, s; `None` when no reply came.
+    pub two_way_s: Option<f64>,
+}
+
+impl RangeReply {
+    /// The beacon id of the release that answers on `rx_khz`: `RNG12.00`.
+    pub fn beacon(&self) -> String {
+        format!("RNG{:.2}", self.rx_khz)
+    }
+}
+
+/// Prefix of the operator-event lines `lander live` writes in its raw log.
+pub const OPERATOR_PREFIX: &str = "# lander: ";
+
+/// What an operator did, with its UTC time of day, s: `# lander: release-at HH:MM:SS.ss` or
+/// `# lander: drop-at HH:MM:SS.ss`, so every follower of a recording sees it.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub enum OperatorEvent {
+    /// The release command was sent.
+    Release(f64),
+    /// The lander was dropped.
+    Drop(f64),
+}
+
+impl OperatorEvent {
+    /// The line that records it.
+    pub fn line(&self) -> String {
+        let (word, t) = match *self {
+            OperatorEvent::Release(t) => ("release-at", t),
+            OperatorEvent::Drop(t) => ("drop-at", t),
+        };
+        let c = (t.rem_euclid(86_400.0) * 100.0).round() as u64 % 8_640_000;
+        format!(
+            "{OPERATOR_PREFIX}{word} {:02}:{:02}:{:02}.{:02}",
+            c / 360_000,
+            c / 6000 % 60,
+            c / 100 % 60,
+            c % 100
+        )
+    }
+}
+
+/// `HH:MM:SS[.fff…]` as seconds since midnight.
+pub fn clock_s(s: &str) -> Option<f64> {
+    let mut parts = s.split(':');
+    let (h, m, sec) = (parts.next()?, parts.next()?, parts.next()?);
+    if parts.next().is_some() || h.len() != 2 || m.len() != 2 || sec.len() < 2 {
+        return None;
+    }
+    if !h.bytes().chain(m.bytes()).all(|b| b.is_ascii_digit())
+        || !sec.bytes().all(|b| b.is_ascii_digit() || b == b'.')
+        || !sec.as_bytes()[..2].iter().all(u8::is_ascii_digit)
+    {
+        return None;
+    }
+    let (h, m): (u32, u32) = (h.parse().ok()?, m.parse().ok()?);
+    let sec: f64 = sec.parse().ok()?;
+    (h < 24 && m < 60 && (0.0..61.0).contains(&sec)).then(|| f64::from(h * 3600 + m * 60) + sec)
+}
+
+/// A deck box's `RNG:` line (see [`RangeReply`]).
+fn range_reply(line: &str, at: usize) -> Result<Sentence, Reject> {
+    let reply = &line[at..];
+    let f: Vec<&str> = reply.split(' ').collect();
+    let r = Fields { kind: "RNG", f: &f };
+    let stamp = line[..at].trim();
+    let time = stamp
+        .rsplit(' ')
+        .next()
+        .and_then(clock_s)
+        .ok_or_else(|| r.bad(0, "time", format!("`{}` before RNG: is not a logger's HH:MM:SS time", short(stamp))))?;
+    if f.len() < 10 || f[1] != "TX" || f[4] != "RX" || f[7] != "TIME" {
+        return Err(r.bad(0, "layout", "expected `RNG: TX = f RX = f TIME = t`".into()));
+    }
+    let khz = |i: usize, name: &'static str| {
+        f[i].parse::<f64>()
+            .ok()
+            .filter(|v| (1.0..=100.0).contains(v))
+            .ok_or_else(|| r.bad(i, name, format!("`{}`: allowed 1 to 100 kHz", short(f[i]))))
+    };
+    let (tx_khz, rx_khz) = (khz(3, "TX")?, khz(6, "RX")?);
+    let two_way_s = if f[9].starts_with("--") {
+        None
+    } else {
+        Some(
+            f[9].parse::<f64>()
+                .ok()
+                .filter(|v| *v > 0.0 && *v <= 30.0)
+                .ok_or_else(|| r.bad(9, "TIME", format!("`{}`: allowed (0, 30] s or --.---", short(f[9]))))?,
+        )
+    };
+    Ok(Sentence::Range(RangeReply {
+        time_of_day_s: time,
+        tx_khz,
+        rx_khz,
+        two_way_s,
+    }))
+}
+
+/// An operator's event line (see [`OperatorEvent`]); other comments are blank.
+fn operator(line: &str) -> Sentence {
+    let Some(rest) = line.strip_prefix(OPERATOR_PREFIX) else {
+        return Sentence::Blank;
+    };
+    let mut words = rest.split_whitespace();
+    let (word, time) = (words.next(), words.next().and_then(clock_s));
+    match (word, time) {
+        (Some("release-at"), Some(t)) => Sentence::Operator(OperatorEvent::Release(t)),
+        (Some("drop-at"), Some(t)) => Sentence::Operator(OperatorEvent::Drop(t)),
+        _ => Sentence::Blank,
+    }
 }
 
 /// Why a line was skipped. Every reason has a short word ([`Reject::word`]) for counting.
@@ -250,8 +382,14 @@ pub fn parse(bytes: &[u8]) -> Result<Sentence, Reject> {
     let text = std::str::from_utf8(bytes).map_err(|_| Reject::InvalidUtf8)?;
     let line = text.trim_matches(|c: char| c.is_whitespace() || c == '\0');
     let line = line.trim_start_matches('\u{feff}');
-    if line.is_empty() || line.starts_with('#') {
+    if line.is_empty() {
         return Ok(Sentence::Blank);
+    }
+    if line.starts_with('#') {
+        return Ok(operator(line));
+    }
+    if let Some(at) = line.find("RNG:") {
+        return range_reply(line, at);
     }
     if line.starts_with('$') || line.starts_with('!') {
         return nmea(line);
@@ -731,6 +869,7 @@ pub fn timestamp_s(bytes: &[u8]) -> Option<f64> {
             FixTime::TimeOfDay(t) | FixTime::SinceDrop(t) => t,
         }),
         Ok(Sentence::ShipPosition { time_of_day_s, .. }) => time_of_day_s,
+        Ok(Sentence::Range(r)) => Some(r.time_of_day_s),
         _ => None,
     }
 }
@@ -751,6 +890,50 @@ mod tests {
             Err(r) => r,
             Ok(s) => panic!("{}: accepted as {s:?}", String::from_utf8_lossy(line)),
         }
+    }
+
+    #[test]
+    fn deck_box_ranges_and_operator_events() {
+        let r = parse(b"2021-01-14 23:41:07.250000 RNG: TX = 12.00 RX = 12.00 TIME = 6.8375")
+            .expect("a range");
+        assert_eq!(
+            r,
+            Sentence::Range(RangeReply {
+                time_of_day_s: 23.0 * 3600.0 + 41.0 * 60.0 + 7.25,
+                tx_khz: 12.0,
+                rx_khz: 12.0,
+                two_way_s: Some(6.8375),
+            })
+        );
+        let Sentence::Range(n) =
+            parse(b"2021-01-14 23:41:27.250000 RNG: TX = 12.00 RX = 11.50 TIME = --.---")
+                .expect("a no-reply")
+        else {
+            panic!("not a range")
+        };
+        assert_eq!(n.two_way_s, None);
+        assert_eq!(n.beacon(), "RNG11.50");
+        for bad in [
+            "RNG: TX = 12.00 RX = 12.00 TIME = 6.8",
+            "2021-01-14 23:41:07 RNG: TX = 12.00 RX = 12.00 TIME = -1",
+            "2021-01-14 23:41:07 RNG: TX = 500 RX = 12.00 TIME = 6.8",
+            "2021-01-14 23:41:07 RNG: TX 12.00",
+        ] {
+            let e = reject(bad.as_bytes());
+            assert_eq!(e.word(), "bad-field", "{bad}: {e}");
+            assert!(e.to_string().starts_with("RNG field"), "{e}");
+        }
+        assert_eq!(timestamp_s(b"2021-01-14 00:00:05.5 RNG: TX = 12 RX = 12 TIME = 1"), Some(5.5));
+        let ev = OperatorEvent::Release(86_399.5);
+        assert_eq!(ev.line(), "# lander: release-at 23:59:59.50");
+        assert_eq!(parse(ev.line().as_bytes()), Ok(Sentence::Operator(ev)));
+        assert_eq!(
+            parse(b"# lander: drop-at 10:00:00"),
+            Ok(Sentence::Operator(OperatorEvent::Drop(36_000.0)))
+        );
+        assert_eq!(parse(b"# lander synthetic feed"), Ok(Sentence::Blank));
+        assert_eq!(clock_s("24:00:00"), None);
+        assert_eq!(clock_s("1:00:00"), None);
     }
 
     #[test]

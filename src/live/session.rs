@@ -1,29 +1,62 @@
-//! One stream's tracking: each received line through the parser, the track and the estimator,
-//! with every rejection counted. Pure (lines in, reports out); the sources and the recording
-//! are the callers' business.
+//! One stream's tracking: each received line through the parser, the track and the estimator of
+//! its beacon, with every rejection counted. Pure (lines in, reports out); the sources and the
+//! recording are the callers' business.
+//!
+//! **Beacons.** Every fix carries its beacon (transponder) id, and each beacon has its own
+//! track and estimator, so a second transponder in the water (a CTD rosette's) never enters
+//! the lander's fit. The lander is `[live] beacon` (or `--beacon`), or else the first beacon
+//! heard; [`Session::cycle_beacon`] follows the next one. Ship sentences go to every track.
+//!
+//! **Ranges.** A deck box's reply ([`RangeReply`]) becomes a slant range
+//! `(t_two_way − t_turn)·c/2`, then a depth `√(r² − h²)` with `h` the horizontal distance
+//! between the ship (its last GGA) and the lander's predicted position
+//! ([`Estimator::predicted_en`]: the drop point plus the predicted drift). No-replies are
+//! counted; a range the track rejects as too deep is a late (multipath) reply.
+//!
+//! **Operators.** A release command ([`Session::release_at`], the `r` key or an event line of a
+//! recording) takes effect when the feed's clock reaches it; [`OperatorEvent::line`] is what
+//! the recorder writes, so followers of the recording see the same estimates.
 
 use std::collections::BTreeMap;
 
 use serde::Serialize;
 
-use super::estimate::{Alarm, Ellipse, Estimate, Estimator, Nominal, Settings, State, Touchdown};
-use super::sentence::{self, Reject, Sentence};
-use super::track::{FilterBounds, Track, TrackedFix, Verdict};
+use super::estimate::{Alarm, Ellipse, Estimate, Estimator, Nominal, NominalAscent, Settings, State, Touchdown};
+use super::sentence::{self, Fix, FixKind, FixTime, OperatorEvent, Position, RangeReply, Reject, Sentence};
+use super::track::{FilterBounds, Track, TrackedFix, Verdict, noise_floor_m};
 use crate::mission::{Design, Mission};
 
-/// What happened to one lander fix.
+/// Most beacons tracked; fixes of further beacons are counted, not tracked.
+pub const MAX_BEACONS: usize = 16;
+
+/// What happened to one fix.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Report {
+    /// The beacon.
+    pub beacon: String,
     /// The fix on the track (`None` for a fix sentence the system marked not valid).
     pub fix: Option<TrackedFix>,
     /// Why it was rejected: (word, words with numbers); `None` when accepted or waiting.
     pub rejected: Option<(&'static str, String)>,
+    /// Heard before the drop: shown, not used.
+    pub before_drop: bool,
+    /// The slant range of a deck-box reply, m.
+    pub slant_range_m: Option<f64>,
     /// The state after it.
     pub state: State,
     /// The estimate after it.
     pub estimate: Estimate,
     /// The alarms after it (at the fix's time).
     pub alarms: Vec<Alarm>,
+    /// UTC time of day of the drop of this beacon's track, s.
+    pub drop_utc_s: Option<f64>,
+}
+
+impl Report {
+    /// The UTC time of day of `t_s` since the drop, s.
+    pub fn utc_of(&self, t_s: f64) -> Option<f64> {
+        self.drop_utc_s.map(|d| (d + t_s).rem_euclid(86_400.0))
+    }
 }
 
 /// Counts of everything received.
@@ -31,7 +64,7 @@ pub struct Report {
 pub struct Counts {
     /// Lines received.
     pub lines: u64,
-    /// Lander fix sentences (accepted, rejected or before the drop).
+    /// Fix sentences and range replies (accepted, rejected or before the drop).
     pub fixes: u64,
     /// Fixes accepted.
     pub accepted: u64,
@@ -41,22 +74,75 @@ pub struct Counts {
     pub waiting: u64,
     /// Ship positions and headings read.
     pub ship_sentences: u64,
+    /// Deck-box range replies read (with a reply or not).
+    pub ranges: u64,
+    /// Operator events read (release, drop).
+    pub operator_events: u64,
     /// Lines skipped, by reason (not fixes: garbage, other sentences, bad checksums).
     pub skipped: BTreeMap<&'static str, u64>,
     /// Fixes rejected, by reason.
     pub rejected_by: BTreeMap<&'static str, u64>,
+    /// Fixes by beacon.
+    pub by_beacon: BTreeMap<String, u64>,
+}
+
+/// How deck-box replies become ranges.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RangeSettings {
+    /// The release's turn-around time, s.
+    pub turn_time_s: f64,
+    /// Sound speed, m/s.
+    pub sound_speed_m_s: f64,
+}
+
+impl RangeSettings {
+    /// The settings of `mission`: `[live] turn_time_ms`, and `sound_speed_m_s`, or the harmonic
+    /// mean from its cast, or 1500 m/s.
+    pub fn from_mission(mission: &Mission, depth_m: f64) -> Self {
+        RangeSettings {
+            turn_time_s: mission.live.turn_time_ms / 1000.0,
+            sound_speed_m_s: mission
+                .live
+                .sound_speed_m_s
+                .or_else(|| super::sound::harmonic_mean_m_s(mission, depth_m))
+                .unwrap_or(crate::mission::live::DEFAULT_SOUND_SPEED_M_S),
+        }
+    }
+
+    /// Slant range of a two-way travel time, m.
+    pub fn slant_m(&self, two_way_s: f64) -> f64 {
+        (two_way_s - self.turn_time_s) * self.sound_speed_m_s / 2.0
+    }
+}
+
+/// One beacon's track and estimator.
+#[derive(Debug, Clone)]
+struct Dive {
+    beacon: String,
+    track: Track,
+    estimator: Estimator,
 }
 
 /// The tracking of one stream.
 #[derive(Debug, Clone)]
 pub struct Session {
-    track: Track,
-    estimator: Estimator,
+    /// A dive of no beacon yet, cloned for each new beacon.
+    fresh: Dive,
+    dives: Vec<Dive>,
+    /// The lander's beacon when named.
+    lander: Option<String>,
+    /// The followed dive.
+    selected: Option<usize>,
+    /// The last ship position, heading and CSV header, for tracks of beacons heard later.
+    ship_memory: Vec<Sentence>,
+    /// A release command's UTC time of day, s, waiting for the feed's clock.
+    pending_release_tod_s: Option<f64>,
+    ranges: RangeSettings,
     counts: Counts,
     mission: Mission,
     design: Design,
     depth_m: f64,
-    /// Last UTC time of day seen on an accepted or waiting fix, s.
+    /// Last UTC time of day seen on a fix, s.
     last_utc_s: Option<f64>,
 }
 
@@ -71,16 +157,31 @@ impl Session {
         drop_time_of_day_s: Option<f64>,
     ) -> Result<Self, String> {
         let nominal = Nominal::new(mission, design, depth_m)?;
+        let ascent = NominalAscent::new(mission, design, depth_m).ok();
         let steady = crate::physics::steady(&crate::physics::Model::new(mission), design, depth_m);
         let v_t = steady
             .terminal_velocity_m_s
             .unwrap_or(nominal.landing_velocity_m_s);
         let mass = crate::physics::lander::total_mass_kg(mission, design);
         let start_acceleration = steady.net_force_n.max(0.0) / mass.max(1.0);
-        let bounds = FilterBounds::for_lander(v_t, start_acceleration, depth_m);
+        let mut bounds = FilterBounds::for_lander(v_t, start_acceleration, depth_m);
+        if let Some(a) = &ascent {
+            // After the release the lander rises at its ascent speed: allow three times it.
+            bounds.max_ascent_m_s = bounds.max_ascent_m_s.max(3.0 * a.start_velocity_m_s());
+        }
+        let settings = Settings::from_mission(mission);
         Ok(Session {
-            track: Track::new(bounds, drop_time_of_day_s),
-            estimator: Estimator::new(nominal, Settings::from_mission(mission)),
+            fresh: Dive {
+                beacon: String::new(),
+                track: Track::new(bounds, drop_time_of_day_s),
+                estimator: Estimator::with_ascent(nominal, ascent, settings),
+            },
+            dives: Vec::new(),
+            lander: mission.live.beacon.clone(),
+            selected: None,
+            ship_memory: Vec::new(),
+            pending_release_tod_s: None,
+            ranges: RangeSettings::from_mission(mission, depth_m),
             counts: Counts::default(),
             mission: mission.clone(),
             design: *design,
@@ -89,19 +190,96 @@ impl Session {
         })
     }
 
+    /// Follows the beacon `id` as the lander (`--beacon`), overriding `[live] beacon`.
+    pub fn set_beacon(&mut self, id: Option<String>) {
+        if id.is_some() {
+            self.lander = id;
+            self.selected = None;
+        }
+    }
+
+    /// Overrides how ranges are made.
+    pub fn set_ranges(&mut self, ranges: RangeSettings) {
+        self.ranges = ranges;
+    }
+
+    /// How ranges are made.
+    pub fn ranges(&self) -> &RangeSettings {
+        &self.ranges
+    }
+
+    /// The release command at UTC time of day `tod_s` (`--release-at`, an event line): it takes
+    /// effect when the feed's clock reaches it. False when a release was given already.
+    pub fn release_at(&mut self, tod_s: f64) -> bool {
+        if self.pending_release_tod_s.is_some() || self.estimator().release_cmd_t_s().is_some() {
+            return false;
+        }
+        self.pending_release_tod_s = Some(tod_s);
+        self.apply_release();
+        true
+    }
+
+    /// The release command now (the `r` key): the event to record, or `None` when no time was
+    /// seen yet or a release was given already.
+    pub fn release_now(&mut self) -> Option<OperatorEvent> {
+        let tod = self.current().track.last_time_of_day_s()?;
+        self.release_at(tod).then_some(OperatorEvent::Release(tod))
+    }
+
+    /// Applies a pending release once the followed track's clock has reached it.
+    fn apply_release(&mut self) {
+        let Some(tod) = self.pending_release_tod_s else {
+            return;
+        };
+        let Some(i) = self.selected else {
+            return;
+        };
+        let d = &mut self.dives[i];
+        if let (Some(t), Some(now)) = (d.track.since_drop_s(tod), d.track.now_s())
+            && now >= t - 1e-6
+        {
+            d.estimator.release(t);
+            self.pending_release_tod_s = None;
+        }
+    }
+
+    /// The followed dive (or the template before any beacon is heard).
+    fn current(&self) -> &Dive {
+        self.selected.map_or(&self.fresh, |i| &self.dives[i])
+    }
+
     /// The counts so far.
     pub fn counts(&self) -> &Counts {
         &self.counts
     }
 
-    /// The estimator.
+    /// The followed beacon's estimator.
     pub fn estimator(&self) -> &Estimator {
-        &self.estimator
+        &self.current().estimator
     }
 
-    /// The track.
+    /// The followed beacon's track.
     pub fn track(&self) -> &Track {
-        &self.track
+        &self.current().track
+    }
+
+    /// The followed beacon, once heard.
+    pub fn beacon(&self) -> Option<&str> {
+        self.selected.map(|i| self.dives[i].beacon.as_str())
+    }
+
+    /// The beacons heard, in the order heard.
+    pub fn beacons(&self) -> Vec<&str> {
+        self.dives.iter().map(|d| d.beacon.as_str()).collect()
+    }
+
+    /// Follows the next beacon heard (the `b` key); its id.
+    pub fn cycle_beacon(&mut self) -> Option<&str> {
+        if self.dives.is_empty() {
+            return None;
+        }
+        self.selected = Some(self.selected.map_or(0, |i| (i + 1) % self.dives.len()));
+        self.beacon()
     }
 
     /// Last UTC time of day of a fix, s.
@@ -109,33 +287,116 @@ impl Session {
         self.last_utc_s
     }
 
-    /// Marks the drop now (the last time seen); false if no time was seen or it was known.
-    pub fn drop_now(&mut self) -> bool {
-        let done = self.track.drop_now();
-        if done {
-            self.estimator.start();
+    /// Marks the drop now (the last time seen) on every track: the event to record, or `None`
+    /// if no time was seen or the drop was known.
+    pub fn drop_now(&mut self) -> Option<OperatorEvent> {
+        if self.current().track.dropped() {
+            return None;
         }
-        done
+        let tod = self
+            .current()
+            .track
+            .last_time_of_day_s()
+            .or(self.last_utc_s)?;
+        self.drop_at(tod);
+        Some(OperatorEvent::Drop(tod))
     }
 
-    /// Takes one received line; returns a report when it was a lander fix.
+    /// Sets the drop at UTC time of day `tod_s` on every track that has none.
+    fn drop_at(&mut self, tod_s: f64) {
+        for d in self.dives.iter_mut().chain(std::iter::once(&mut self.fresh)) {
+            if d.track.set_drop_time(tod_s) && d.track.dropped() {
+                d.estimator.start();
+            }
+        }
+    }
+
+    /// The dive of beacon `id`, made when first heard; `None` past [`MAX_BEACONS`].
+    fn dive_index(&mut self, id: &str) -> Option<usize> {
+        if let Some(i) = self.dives.iter().position(|d| d.beacon == id) {
+            return Some(i);
+        }
+        if self.dives.len() >= MAX_BEACONS {
+            return None;
+        }
+        let mut d = self.fresh.clone();
+        d.beacon = id.to_string();
+        for s in &self.ship_memory {
+            d.track.feed(s);
+        }
+        self.dives.push(d);
+        let i = self.dives.len() - 1;
+        let is_lander = self.lander.as_deref().is_none_or(|l| l == id);
+        if self.selected.is_none() && is_lander {
+            self.selected = Some(i);
+        }
+        Some(i)
+    }
+
+    /// Takes one received line; returns a report when it was a fix or a range reply.
     pub fn line(&mut self, bytes: &[u8]) -> Option<Report> {
         self.counts.lines += 1;
         let sentence = match sentence::parse(bytes) {
             Ok(s) => s,
             Err(r) => return self.rejected_sentence(&r),
         };
-        match &sentence {
-            Sentence::ShipPosition { .. } | Sentence::ShipHeading { .. } => {
-                self.counts.ship_sentences += 1;
+        match sentence {
+            Sentence::ShipPosition { .. } | Sentence::ShipHeading { .. } | Sentence::CsvHeader { .. } => {
+                if !matches!(sentence, Sentence::CsvHeader { .. }) {
+                    self.counts.ship_sentences += 1;
+                }
+                self.ship(sentence);
+                None
             }
-            _ => {}
+            Sentence::Operator(ev) => {
+                self.counts.operator_events += 1;
+                match ev {
+                    OperatorEvent::Release(t) => {
+                        self.release_at(t);
+                    }
+                    OperatorEvent::Drop(t) => self.drop_at(t),
+                }
+                None
+            }
+            Sentence::Blank => None,
+            Sentence::Range(r) => self.range(r),
+            Sentence::Fix(f) => {
+                let beacon = f.beacon.clone();
+                self.fix(&beacon, &Sentence::Fix(f), None)
+            }
         }
-        let fix = self.track.feed(&sentence)?;
+    }
+
+    /// A ship sentence: to every track (and remembered for beacons heard later).
+    fn ship(&mut self, sentence: Sentence) {
+        for d in self.dives.iter_mut().chain(std::iter::once(&mut self.fresh)) {
+            d.track.feed(&sentence);
+            let en = d.track.ship_en();
+            d.estimator.set_ship(en);
+        }
+        let same = |s: &Sentence| std::mem::discriminant(s) == std::mem::discriminant(&sentence);
+        self.ship_memory.retain(|s| !same(s));
+        self.ship_memory.push(sentence);
+        self.apply_release();
+    }
+
+    /// A fix sentence of `beacon` (a range's when `slant_m` is given) through its track and
+    /// estimator.
+    fn fix(&mut self, beacon: &str, sentence: &Sentence, slant_m: Option<f64>) -> Option<Report> {
         self.counts.fixes += 1;
+        *self.counts.by_beacon.entry(beacon.to_string()).or_insert(0) += 1;
+        let Some(i) = self.dive_index(beacon) else {
+            self.counts.rejected += 1;
+            *self.counts.rejected_by.entry("too-many-beacons").or_insert(0) += 1;
+            return None;
+        };
+        let d = &mut self.dives[i];
+        let last_depth = d.estimator.kept().last().map(|p| p.depth_m);
+        let fix = d.track.feed(sentence)?;
         if let Some(u) = fix.utc_s {
             self.last_utc_s = Some(u);
         }
+        let mut before_drop = false;
         let rejected = match &fix.verdict {
             Verdict::Accepted => {
                 self.counts.accepted += 1;
@@ -143,20 +404,36 @@ impl Session {
             }
             Verdict::Waiting => {
                 self.counts.waiting += 1;
-                None
+                before_drop = true;
+                let when = d.track.drop_utc_s().map_or_else(
+                    || "the drop is not known yet".to_string(),
+                    |u| format!("the drop is at {}", format_utc(u)),
+                );
+                Some(("before-drop", format!("heard before the drop ({when})")))
             }
             Verdict::Rejected(r) => {
+                let deeper = last_depth.is_some_and(|z| fix.depth_m > z);
+                let track_test = matches!(r.word, "depth-jump" | "vertical-speed" | "below-seabed");
+                let (word, message) = if slant_m.is_some() && deeper && track_test {
+                    ("multipath", format!("a late (multipath) reply: {}", r.message))
+                } else {
+                    (r.word, r.message.clone())
+                };
                 self.counts.rejected += 1;
-                *self.counts.rejected_by.entry(r.word).or_insert(0) += 1;
-                Some((r.word, r.message.clone()))
+                *self.counts.rejected_by.entry(word).or_insert(0) += 1;
+                Some((word, message))
             }
         };
         // The gap before this fix, for the no-fix alarm at its time.
-        let previous = self.estimator.last_fix_s();
-        self.estimator.update(&fix);
-        let mut alarms = self.estimator.alarms(fix.t_s);
+        let previous = d.estimator.last_fix_s();
+        d.estimator.update(&fix);
+        if Some(i) == self.selected {
+            self.apply_release();
+        }
+        let d = &self.dives[i];
+        let mut alarms = d.estimator.alarms(fix.t_s);
         if let (Some(t), Some(p), true) = (fix.t_s, previous, fix.accepted()) {
-            let limit = self.estimator.settings().no_fix_alarm_s;
+            let limit = d.estimator.settings().no_fix_alarm_s;
             if t - p > limit && !alarms.iter().any(|a| a.word() == "no-fix") {
                 alarms.insert(
                     0,
@@ -168,12 +445,84 @@ impl Session {
             }
         }
         Some(Report {
+            beacon: beacon.to_string(),
+            drop_utc_s: d.track.drop_utc_s().filter(|_| fix.utc_s.is_some()),
             fix: Some(fix),
             rejected,
-            state: self.estimator.state(),
-            estimate: self.estimator.estimate().clone(),
+            before_drop,
+            slant_range_m: slant_m,
+            state: d.estimator.state(),
+            estimate: d.estimator.estimate().clone(),
             alarms,
         })
+    }
+
+    /// A deck-box reply: counted, turned into a depth (module docs) and tracked.
+    fn range(&mut self, r: RangeReply) -> Option<Report> {
+        self.counts.ranges += 1;
+        let beacon = r.beacon();
+        let Some(two_way) = r.two_way_s else {
+            self.counts.fixes += 1;
+            self.counts.rejected += 1;
+            *self.counts.by_beacon.entry(beacon.clone()).or_insert(0) += 1;
+            *self.counts.rejected_by.entry("no-reply").or_insert(0) += 1;
+            let i = self.dive_index(&beacon)?;
+            let d = &self.dives[i];
+            return Some(Report {
+                beacon,
+                fix: None,
+                rejected: Some(("no-reply", "no reply to the ping (TIME = --.---)".into())),
+                before_drop: false,
+                slant_range_m: None,
+                state: d.estimator.state(),
+                estimate: d.estimator.estimate().clone(),
+                alarms: d.estimator.alarms(d.track.since_drop_s(r.time_of_day_s)),
+                drop_utc_s: d.track.drop_utc_s(),
+            });
+        };
+        // A reply within a few metres of zero is the release at the transducer (the drop).
+        let slant = self.ranges.slant_m(two_way);
+        let slant = if slant > -5.0 { slant.max(0.0) } else { slant };
+        let i = self.dive_index(&beacon)?;
+        let d = &self.dives[i];
+        let t = d.track.since_drop_s(r.time_of_day_s);
+        let lander = t.map_or((0.0, 0.0), |t| d.estimator.predicted_en(t));
+        let h = d
+            .track
+            .ship_en()
+            .map_or(0.0, |s| (s.0 - lander.0).hypot(s.1 - lander.1));
+        if slant < h - 3.0 * noise_floor_m(h) || slant < 0.0 {
+            self.counts.fixes += 1;
+            self.counts.rejected += 1;
+            *self.counts.by_beacon.entry(beacon.clone()).or_insert(0) += 1;
+            *self.counts.rejected_by.entry("short-range").or_insert(0) += 1;
+            return Some(Report {
+                beacon,
+                fix: None,
+                rejected: Some((
+                    "short-range",
+                    format!(
+                        "slant range {slant:.0} m is shorter than the {h:.0} m from the ship to the lander's predicted position"
+                    ),
+                )),
+                before_drop: false,
+                slant_range_m: Some(slant),
+                state: d.estimator.state(),
+                estimate: d.estimator.estimate().clone(),
+                alarms: Vec::new(),
+                drop_utc_s: d.track.drop_utc_s(),
+            });
+        }
+        let depth = (slant * slant - h * h).max(0.0).sqrt();
+        let fix = Sentence::Fix(Fix {
+            kind: FixKind::Range,
+            beacon: beacon.clone(),
+            time: FixTime::TimeOfDay(r.time_of_day_s),
+            position: Position::None,
+            depth_m: depth,
+            accuracy_m: None,
+        });
+        self.fix(&beacon, &fix, Some(slant))
     }
 
     fn rejected_sentence(&mut self, r: &Reject) -> Option<Report> {
@@ -181,29 +530,38 @@ impl Session {
             self.counts.fixes += 1;
             self.counts.rejected += 1;
             *self.counts.rejected_by.entry(r.word()).or_insert(0) += 1;
+            let d = self.current();
             return Some(Report {
+                beacon: d.beacon.clone(),
                 fix: None,
                 rejected: Some((r.word(), r.to_string())),
-                state: self.estimator.state(),
-                estimate: self.estimator.estimate().clone(),
-                alarms: self.estimator.alarms(None),
+                before_drop: false,
+                slant_range_m: None,
+                state: d.estimator.state(),
+                estimate: d.estimator.estimate().clone(),
+                alarms: d.estimator.alarms(None),
+                drop_utc_s: d.track.drop_utc_s(),
             });
         }
         *self.counts.skipped.entry(r.word()).or_insert(0) += 1;
         None
     }
 
-    /// The end-of-input summary, with a full calibration of the accepted fixes
-    /// ([`crate::calibrate::calibrate`], the `lander calibrate` fit) as a cross-check.
+    /// The end-of-input summary of the followed beacon, with a full calibration of its accepted
+    /// fixes ([`crate::calibrate::calibrate`], the `lander calibrate` fit) as a cross-check.
     pub fn summary(&self) -> Summary {
-        let e = self.estimator.estimate().clone();
-        let kept = self.estimator.kept();
-        let calibrate = if kept.len() >= 3 {
-            let step = kept
+        let e = self.estimator().estimate().clone();
+        let kept = self.estimator().kept();
+        let descent: Vec<_> = match self.estimator().touchdown() {
+            Some(td) => kept.iter().filter(|p| p.t_s <= td.t_s + 1.0).collect(),
+            None => kept.iter().collect(),
+        };
+        let calibrate = if descent.len() >= 3 {
+            let step = descent
                 .len()
                 .div_ceil(crate::live::estimate::MAX_FIT_POINTS)
                 .max(1);
-            let mut points: Vec<crate::divelog::LogPoint> = kept
+            let mut points: Vec<crate::divelog::LogPoint> = descent
                 .iter()
                 .step_by(step)
                 .map(|p| crate::divelog::LogPoint {
@@ -233,10 +591,21 @@ impl Session {
         };
         Summary {
             kind: "summary",
-            state: self.estimator.state(),
-            drop_utc: self.track.drop_utc_s().map(format_utc),
+            beacon: self.beacon().map(str::to_string),
+            beacons: self
+                .dives
+                .iter()
+                .map(|d| BeaconSummary {
+                    beacon: d.beacon.clone(),
+                    fixes: self.counts.by_beacon.get(&d.beacon).copied().unwrap_or(0),
+                    accepted: d.estimator.kept().len() as u64,
+                    state: d.estimator.state(),
+                })
+                .collect(),
+            state: self.estimator().state(),
+            drop_utc: self.track().drop_utc_s().map(format_utc),
             counts: self.counts.clone(),
-            touchdown: self.estimator.touchdown().copied(),
+            touchdown: self.estimator().touchdown().copied(),
             drag_scale: e.drag_scale,
             drag_scale_sd: e.drag_scale_sd,
             rms_m: e.rms_m,
@@ -245,38 +614,69 @@ impl Session {
             eta_p95_s: e.eta_p95_s,
             landing_east_m: e.landing_east_m,
             landing_north_m: e.landing_north_m,
+            release_cmd_t_s: e.release_cmd_t_s,
+            liftoff_t_s: e.liftoff_t_s,
+            ascent_scale: e.ascent_scale,
+            eta_surface_s: e.eta_surface_s,
+            eta_surface_p5_s: e.eta_surface_p5_s,
+            eta_surface_p95_s: e.eta_surface_p95_s,
+            surface_east_m: e.surface_east_m,
+            surface_north_m: e.surface_north_m,
+            alarms: self
+                .estimator()
+                .alarms(self.estimator().last_fix_s())
+                .iter()
+                .map(Alarm::word)
+                .collect(),
             calibrate_drag_scale: calibrate.as_ref().and_then(|r| r.as_ref().ok().copied()),
             calibrate_refused: calibrate.and_then(|r| r.err()),
         }
     }
 
-    /// The UTC time of day of `t_s` since the drop, s, when the drop's UTC time is known.
+    /// The UTC time of day of `t_s` since the followed beacon's drop, s, when known.
     pub fn utc_of(&self, t_s: f64) -> Option<f64> {
-        self.track
+        self.track()
             .drop_utc_s()
             .filter(|_| self.last_utc_s.is_some())
             .map(|d| (d + t_s).rem_euclid(86_400.0))
+    }
+
+    /// The `# dive:` line of a dive log of this session (the format `lander calibrate` reads
+    /// for several dives, [`crate::divelog`]): the design and the site depth.
+    pub fn dive_line(&self) -> String {
+        format!(
+            "{}spheres = {}, ballast_kg = {}, plate_area_m2 = {}, depth_m = {}",
+            crate::divelog::DIVE_LINE_PREFIX.to_string() + " ",
+            self.design.spheres,
+            self.design.ballast_kg,
+            self.design.plate_area_m2,
+            self.depth_m
+        )
     }
 
     /// The JSON Lines record of a report.
     pub fn record(&self, r: &Report) -> FixRecord {
         let e = &r.estimate;
         let fix = r.fix.as_ref();
+        let utc = |t: Option<f64>| t.and_then(|t| r.utc_of(t)).map(format_utc);
         FixRecord {
             kind: "fix",
+            beacon: r.beacon.clone(),
             utc: fix.and_then(|f| f.utc_s).map(format_utc),
             t_s: fix.and_then(|f| f.t_s),
             depth_m: fix.map(|f| f.depth_m),
             east_m: fix.and_then(|f| f.east_m),
             north_m: fix.and_then(|f| f.north_m),
+            slant_range_m: r.slant_range_m,
             accepted: fix.is_some_and(|f| f.accepted()),
+            before_drop: r.before_drop,
             rejected_because: r.rejected.as_ref().map(|(_, m)| m.clone()),
             rejected_word: r.rejected.as_ref().map(|(w, _)| *w),
             state: r.state,
             eta_s: e.eta_s,
             eta_p5_s: e.eta_p5_s,
             eta_p95_s: e.eta_p95_s,
-            eta_utc: e.eta_s.and_then(|t| self.utc_of(t)).map(format_utc),
+            eta_utc: utc(e.eta_s),
             drag_scale: e.drag_scale,
             drag_scale_sd: e.drag_scale_sd,
             fitted: e.fitted,
@@ -285,6 +685,16 @@ impl Session {
             landing_east_m: e.landing_east_m,
             landing_north_m: e.landing_north_m,
             ellipse: e.ellipse,
+            release_cmd_t_s: e.release_cmd_t_s,
+            liftoff_t_s: e.liftoff_t_s,
+            ascent_scale: e.ascent_scale,
+            eta_surface_s: e.eta_surface_s,
+            eta_surface_p5_s: e.eta_surface_p5_s,
+            eta_surface_p95_s: e.eta_surface_p95_s,
+            eta_surface_utc: utc(e.eta_surface_s),
+            surface_east_m: e.surface_east_m,
+            surface_north_m: e.surface_north_m,
+            surface_ellipse: e.surface_ellipse,
             alarms: r.alarms.iter().map(Alarm::word).collect(),
         }
     }
@@ -296,6 +706,8 @@ pub struct FixRecord {
     /// `fix`.
     #[serde(rename = "type")]
     pub kind: &'static str,
+    /// The beacon (transponder) id; `RNG<kHz>` for a deck box's release.
+    pub beacon: String,
     /// UTC time of the fix, `HH:MM:SS.ss`.
     pub utc: Option<String>,
     /// Time since the drop, s.
@@ -306,13 +718,17 @@ pub struct FixRecord {
     pub east_m: Option<f64>,
     /// North of the drop point, m.
     pub north_m: Option<f64>,
+    /// Slant range of a deck-box reply, m.
+    pub slant_range_m: Option<f64>,
     /// Whether the fix was used.
     pub accepted: bool,
+    /// Heard before the drop (shown, not used; `rejected_word` is `before-drop`).
+    pub before_drop: bool,
     /// Why not, in words.
     pub rejected_because: Option<String>,
     /// Why not, one word.
     pub rejected_word: Option<&'static str>,
-    /// `waiting|descending|landed|stalled`.
+    /// `waiting|descending|landed|releasing|ascending|surfaced|stalled`.
     pub state: State,
     /// Predicted landing time since the drop, s.
     pub eta_s: Option<f64>,
@@ -338,6 +754,26 @@ pub struct FixRecord {
     pub landing_north_m: Option<f64>,
     /// 95 % error ellipse of the landing point.
     pub ellipse: Option<Ellipse>,
+    /// Release command, s since the drop.
+    pub release_cmd_t_s: Option<f64>,
+    /// Lift-off, s since the drop.
+    pub liftoff_t_s: Option<f64>,
+    /// Refitted ascent speed over the planned one.
+    pub ascent_scale: Option<f64>,
+    /// Predicted (or observed) surfacing, s since the drop.
+    pub eta_surface_s: Option<f64>,
+    /// Its 5th percentile, s.
+    pub eta_surface_p5_s: Option<f64>,
+    /// Its 95th percentile, s.
+    pub eta_surface_p95_s: Option<f64>,
+    /// Predicted surfacing, UTC.
+    pub eta_surface_utc: Option<String>,
+    /// Predicted surfacing point east of the drop point, m.
+    pub surface_east_m: Option<f64>,
+    /// North, m.
+    pub surface_north_m: Option<f64>,
+    /// 95 % error ellipse of the surfacing point.
+    pub surface_ellipse: Option<Ellipse>,
     /// Alarm words.
     pub alarms: Vec<&'static str>,
 }
@@ -348,6 +784,10 @@ pub struct Summary {
     /// `summary`.
     #[serde(rename = "type")]
     pub kind: &'static str,
+    /// The followed beacon.
+    pub beacon: Option<String>,
+    /// Every beacon heard.
+    pub beacons: Vec<BeaconSummary>,
     /// Final state.
     pub state: State,
     /// UTC time of the drop.
@@ -372,10 +812,41 @@ pub struct Summary {
     pub landing_east_m: Option<f64>,
     /// Landing point north, m.
     pub landing_north_m: Option<f64>,
-    /// Drag scale `lander calibrate` fits to the accepted fixes.
+    /// Release command, s since the drop.
+    pub release_cmd_t_s: Option<f64>,
+    /// Lift-off, s since the drop.
+    pub liftoff_t_s: Option<f64>,
+    /// Refitted ascent speed over the planned one.
+    pub ascent_scale: Option<f64>,
+    /// Surfacing, s since the drop.
+    pub eta_surface_s: Option<f64>,
+    /// Its 5th percentile, s.
+    pub eta_surface_p5_s: Option<f64>,
+    /// Its 95th percentile, s.
+    pub eta_surface_p95_s: Option<f64>,
+    /// Surfacing point east, m.
+    pub surface_east_m: Option<f64>,
+    /// North, m.
+    pub surface_north_m: Option<f64>,
+    /// Alarm words at the last fix.
+    pub alarms: Vec<&'static str>,
+    /// Drag scale `lander calibrate` fits to the accepted descent fixes.
     pub calibrate_drag_scale: Option<f64>,
     /// Why that calibration was refused.
     pub calibrate_refused: Option<String>,
+}
+
+/// One beacon in the summary.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BeaconSummary {
+    /// The id.
+    pub beacon: String,
+    /// Fixes heard.
+    pub fixes: u64,
+    /// Fixes accepted.
+    pub accepted: u64,
+    /// Its state.
+    pub state: State,
 }
 
 /// `HH:MM:SS.ss` of a time of day, s.

@@ -45,10 +45,11 @@ pub enum SourceSpec {
     },
     /// A file another program appends to.
     Follow(PathBuf),
-    /// A recorded file at `speed` times real time from its own timestamps (0: at once).
+    /// Recorded files at `speed` times real time from their own timestamps (0: at once);
+    /// several files are merged by time (a deck box's log and the ship's GPS log).
     Replay {
-        /// The file.
-        path: PathBuf,
+        /// The files.
+        paths: Vec<PathBuf>,
         /// Speed factor.
         speed: f64,
     },
@@ -67,7 +68,14 @@ impl SourceSpec {
             SourceSpec::Tcp(a) => format!("TCP {a}"),
             SourceSpec::Serial { device, baud } => format!("serial {} {baud} Bd", device.display()),
             SourceSpec::Follow(p) => format!("following {}", p.display()),
-            SourceSpec::Replay { path, speed } => format!("replay {} ×{speed}", path.display()),
+            SourceSpec::Replay { paths, speed } => format!(
+                "replay {} ×{speed}",
+                paths
+                    .iter()
+                    .map(|p| p.display().to_string())
+                    .collect::<Vec<_>>()
+                    .join(" + ")
+            ),
         }
     }
 }
@@ -91,7 +99,7 @@ pub struct Feed {
     /// Lines dropped because the consumer was behind.
     pub dropped: Arc<AtomicU64>,
     stop: Arc<AtomicBool>,
-    handle: Option<JoinHandle<()>>,
+    handles: Vec<JoinHandle<()>>,
 }
 
 impl Feed {
@@ -106,10 +114,10 @@ impl Drop for Feed {
         self.stop.store(true, Ordering::Relaxed);
         // Wake nothing: the reader polls the flag at least every POLL_MS; do not wait for it
         // (a serial read or a sleep in a slow replay may take that long).
-        if let Some(h) = self.handle.take()
-            && h.is_finished()
-        {
-            let _ = h.join();
+        for h in self.handles.drain(..) {
+            if h.is_finished() {
+                let _ = h.join();
+            }
         }
     }
 }
@@ -198,17 +206,44 @@ impl LineSplitter {
 
 /// Opens `spec` and starts its reader; every line is written to `raw` first.
 pub fn start(spec: &SourceSpec, raw: Option<LineFile>) -> Result<Feed, String> {
+    start_all(std::slice::from_ref(spec), raw)
+}
+
+/// Opens every source of `specs` (the deck box on `--serial` and the ship's GGA on `--udp`,
+/// say) and starts a reader for each, all sending into one channel; every line is written to
+/// `raw` first (each reader has its own handle of the same append-only file).
+pub fn start_all(specs: &[SourceSpec], raw: Option<LineFile>) -> Result<Feed, String> {
     let (tx, rx) = sync_channel(CHANNEL_CAPACITY);
     let dropped = Arc::new(AtomicU64::new(0));
     let stop = Arc::new(AtomicBool::new(false));
-    let sender = Sender {
-        tx,
-        raw,
-        dropped: dropped.clone(),
-        live: spec.is_live(),
-        stop: stop.clone(),
-    };
-    let handle = match spec {
+    let mut handles = Vec::with_capacity(specs.len());
+    let mut raw = raw;
+    for (i, spec) in specs.iter().enumerate() {
+        let mine = if i + 1 == specs.len() {
+            raw.take()
+        } else {
+            raw.as_ref().map(LineFile::try_clone).transpose()?
+        };
+        let sender = Sender {
+            tx: tx.clone(),
+            raw: mine,
+            dropped: dropped.clone(),
+            live: spec.is_live(),
+            stop: stop.clone(),
+        };
+        handles.push(spawn(spec, sender)?);
+    }
+    Ok(Feed {
+        rx,
+        dropped,
+        stop,
+        handles,
+    })
+}
+
+/// Opens one source and starts its reader thread.
+fn spawn(spec: &SourceSpec, sender: Sender) -> Result<JoinHandle<()>, String> {
+    Ok(match spec {
         SourceSpec::Udp(addr) => {
             let socket = UdpSocket::bind(addr.as_str()).map_err(|e| match e.kind() {
                 std::io::ErrorKind::AddrInUse => format!("--udp {addr}: the port is in use"),
@@ -244,17 +279,19 @@ pub fn start(spec: &SourceSpec, raw: Option<LineFile>) -> Result<Feed, String> {
             let path = path.clone();
             std::thread::spawn(move || follow(file, &path, sender))
         }
-        SourceSpec::Replay { path, speed } => {
-            let file = open_file("--replay", path)?;
+        SourceSpec::Replay { paths, speed } if paths.len() == 1 => {
+            let file = open_file("--replay", &paths[0])?;
             let speed = *speed;
             std::thread::spawn(move || replay(file, speed, sender))
         }
-    };
-    Ok(Feed {
-        rx,
-        dropped,
-        stop,
-        handle: Some(handle),
+        SourceSpec::Replay { paths, speed } => {
+            let files = paths
+                .iter()
+                .map(|p| open_file("--replay", p))
+                .collect::<Result<Vec<_>, _>>()?;
+            let speed = *speed;
+            std::thread::spawn(move || replay_merged(files, speed, sender))
+        }
     })
 }
 
@@ -466,6 +503,133 @@ fn replay(file: std::fs::File, speed: f64, mut s: Sender) {
     }
 }
 
+/// Reads one line of at most [`MAX_READ_LINE`] bytes (the rest of a longer one is discarded)
+/// into `buf` without its line ending; false at the end of the input.
+fn read_line_bounded<R: BufRead>(r: &mut R, buf: &mut Vec<u8>) -> std::io::Result<bool> {
+    buf.clear();
+    let n = r.by_ref().take(MAX_READ_LINE as u64).read_until(b'\n', buf)?;
+    if n == 0 {
+        return Ok(false);
+    }
+    if buf.last() != Some(&b'\n') {
+        // Too long: skip to the end of the line.
+        let mut skip = Vec::new();
+        while r.by_ref().take(8192).read_until(b'\n', &mut skip)? > 0 {
+            if skip.last() == Some(&b'\n') {
+                break;
+            }
+            skip.clear();
+        }
+    }
+    while matches!(buf.last(), Some(b'\n' | b'\r')) {
+        buf.pop();
+    }
+    Ok(true)
+}
+
+/// One file of a merged replay: its next line and the clock (days counted) it holds at.
+struct Merging {
+    reader: BufReader<std::fs::File>,
+    next: Option<(f64, Vec<u8>)>,
+    last_tod: Option<f64>,
+    day: f64,
+}
+
+impl Merging {
+    /// Reads the next line; lines without a time keep the file's last clock.
+    fn advance(&mut self) {
+        let mut buf = Vec::new();
+        self.next = match read_line_bounded(&mut self.reader, &mut buf) {
+            Ok(true) => {
+                let clock = match super::sentence::timestamp_s(&buf) {
+                    Some(t) => {
+                        if let Some(last) = self.last_tod
+                            && t < last - 43_200.0
+                        {
+                            self.day += 86_400.0;
+                        }
+                        self.last_tod = Some(t);
+                        self.day + t
+                    }
+                    None => self.day + self.last_tod.unwrap_or(f64::NEG_INFINITY),
+                };
+                Some((clock, buf))
+            }
+            _ => None,
+        };
+    }
+}
+
+/// Replays several files merged by time (each file's own order kept; days counted per file,
+/// aligned on the first file's first time).
+fn replay_merged(files: Vec<std::fs::File>, speed: f64, mut s: Sender) {
+    let mut inputs: Vec<Merging> = files
+        .into_iter()
+        .map(|f| {
+            let mut m = Merging {
+                reader: BufReader::new(f),
+                next: None,
+                last_tod: None,
+                day: 0.0,
+            };
+            m.advance();
+            m
+        })
+        .collect();
+    let reference = inputs
+        .iter()
+        .find_map(|m| m.last_tod);
+    if let Some(r0) = reference {
+        for m in &mut inputs {
+            if let (Some(t0), Some(next)) = (m.last_tod, m.next.as_mut()) {
+                let shift = if t0 - r0 > 43_200.0 {
+                    -86_400.0
+                } else if r0 - t0 > 43_200.0 {
+                    86_400.0
+                } else {
+                    0.0
+                };
+                m.day += shift;
+                next.0 += shift;
+            }
+        }
+    }
+    let mut previous: Option<f64> = None;
+    loop {
+        if s.stopped() {
+            return;
+        }
+        let Some(i) = inputs
+            .iter()
+            .enumerate()
+            .filter_map(|(i, m)| m.next.as_ref().map(|n| (i, n.0)))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(i, _)| i)
+        else {
+            break;
+        };
+        let Some((clock, line)) = inputs[i].next.take() else {
+            break;
+        };
+        if speed > 0.0 && clock.is_finite() {
+            if let Some(p) = previous {
+                let mut wait = ((clock - p) / speed).clamp(0.0, 60.0);
+                while wait > 0.0 && !s.stopped() {
+                    let step = wait.min(POLL_MS as f64 / 1000.0);
+                    std::thread::sleep(Duration::from_secs_f64(step));
+                    wait -= step;
+                }
+            }
+            previous = Some(previous.map_or(clock, |p: f64| p.max(clock)));
+        }
+        if !s.line(&line) {
+            return;
+        }
+        inputs[i].advance();
+    }
+    let _ = s.send(Event::End);
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -536,7 +700,7 @@ mod tests {
     fn missing_files_and_busy_ports_are_clear_errors() {
         let e = start(
             &SourceSpec::Replay {
-                path: "/no/such/file".into(),
+                paths: vec!["/no/such/file".into()],
                 speed: 0.0,
             },
             None,

@@ -200,6 +200,60 @@ impl Track {
         }
     }
 
+    /// Sets the drop's UTC time of day (an operator's event in a recording); false when the
+    /// drop is known already.
+    pub fn set_drop_time(&mut self, tod_s: f64) -> bool {
+        if self.drop_s.is_some() {
+            return false;
+        }
+        match self.last_tod_s {
+            None => self.drop_time_of_day_s = Some(tod_s),
+            Some(_) => {
+                let c = self.preview_clock(tod_s);
+                self.drop_s = Some(c);
+                self.origin = self.origin.or(self.ship);
+            }
+        }
+        true
+    }
+
+    /// The track clock of a time of day without moving the clock (the day nearest the last
+    /// time seen).
+    fn preview_clock(&self, tod: f64) -> f64 {
+        let base = self.day as f64 * DAY_S;
+        match self.last_tod_s {
+            Some(last) if tod < last - DAY_S / 2.0 => base + DAY_S + tod,
+            Some(last) if tod > last + DAY_S / 2.0 => base - DAY_S + tod,
+            _ => base + tod,
+        }
+    }
+
+    /// Time since the drop of a UTC time of day, s, when the drop is known.
+    pub fn since_drop_s(&self, tod_s: f64) -> Option<f64> {
+        self.drop_s.map(|d| self.preview_clock(tod_s) - d)
+    }
+
+    /// Time since the drop of the last time seen, s.
+    pub fn now_s(&self) -> Option<f64> {
+        self.last_tod_s.and_then(|t| self.since_drop_s(t))
+    }
+
+    /// The last UTC time of day seen, s.
+    pub fn last_time_of_day_s(&self) -> Option<f64> {
+        self.last_tod_s
+    }
+
+    /// The ship's last position east and north of the drop point, m, once both are known.
+    pub fn ship_en(&self) -> Option<(f64, f64)> {
+        let (lat0, lon0) = self.origin?;
+        let (lat, lon) = self.ship?;
+        let dlon = (lon - lon0 + 540.0).rem_euclid(360.0) - 180.0;
+        Some((
+            EARTH_RADIUS_M * dlon.to_radians() * lat0.to_radians().cos(),
+            EARTH_RADIUS_M * (lat - lat0).to_radians(),
+        ))
+    }
+
     /// The track clock (days counted) of a UTC time of day, s; advances the day at midnight.
     fn clock(&mut self, tod: f64) -> f64 {
         match self.last_tod_s {
@@ -254,7 +308,7 @@ impl Track {
                 self.csv_seconds_per_unit = *seconds_per_unit;
                 None
             }
-            Sentence::Blank => None,
+            Sentence::Blank | Sentence::Range(_) | Sentence::Operator(_) => None,
             Sentence::Fix(fix) => Some(self.fix(fix)),
         }
     }

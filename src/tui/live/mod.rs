@@ -18,6 +18,7 @@ use crossterm::event::{Event as TermEvent, KeyCode, KeyEventKind, KeyModifiers};
 
 use crate::live::estimate::State;
 use crate::live::record::LineFile;
+use crate::live::sentence::OperatorEvent;
 use crate::live::session::Session;
 use crate::live::source::{Event, Feed, SourceSpec};
 use crate::tui::Input;
@@ -73,14 +74,25 @@ pub struct LiveView {
     pub theme: Theme,
     /// The source is live (its silence raises the no-fix alarm by the wall clock).
     pub live: bool,
+    /// Drawn points of the beacons not followed now: (accepted, rejected, track).
+    pub others: std::collections::BTreeMap<String, Drawn>,
+    /// An operator's event (a key) for the raw log, taken by the loop.
+    pub event: Option<OperatorEvent>,
 }
 
+/// The points drawn for one beacon: accepted (t min, depth m), rejected, track (east, north m).
+pub type Drawn = (Vec<(f64, f64)>, Vec<(f64, f64)>, Vec<(f64, f64)>);
+
 impl LiveView {
-    /// A view of `session` fed by `source`.
-    pub fn new(session: Session, source: &SourceSpec, color: bool) -> Self {
+    /// A view of `session` fed by `sources`.
+    pub fn new(session: Session, sources: &[SourceSpec], color: bool) -> Self {
         LiveView {
             session,
-            source: source.describe(),
+            source: sources
+                .iter()
+                .map(SourceSpec::describe)
+                .collect::<Vec<_>>()
+                .join(" + "),
             accepted: Vec::new(),
             rejected: Vec::new(),
             track: Vec::new(),
@@ -94,16 +106,31 @@ impl LiveView {
             help: false,
             quit: false,
             theme: Theme::new(color),
-            live: source.is_live(),
+            live: sources.iter().any(SourceSpec::is_live),
+            others: std::collections::BTreeMap::new(),
+            event: None,
         }
     }
 
-    /// Takes one line of the feed; returns the accepted fix's (t s, depth m) for the recording.
+    /// Takes one line of the feed; returns the followed beacon's accepted descent fix
+    /// (t s, depth m) for the dive-log recording.
     pub fn line(&mut self, bytes: &[u8]) -> Option<(f64, f64)> {
         let report = self.session.line(bytes)?;
         let fix = report.fix.as_ref()?;
         let t = fix.t_s?;
         let point = (t / 60.0, fix.depth_m);
+        if self.session.beacon() != Some(report.beacon.as_str()) {
+            let d = self.others.entry(report.beacon.clone()).or_default();
+            if fix.accepted() {
+                push_bounded(&mut d.0, point);
+                if let (Some(e), Some(n)) = (fix.east_m, fix.north_m) {
+                    push_bounded(&mut d.2, (e, n));
+                }
+            } else if report.rejected.is_some() && !report.before_drop {
+                push_bounded(&mut d.1, point);
+            }
+            return None;
+        }
         if fix.accepted() {
             push_bounded(&mut self.accepted, point);
             if let (Some(e), Some(n)) = (fix.east_m, fix.north_m) {
@@ -111,9 +138,10 @@ impl LiveView {
             }
             self.last_fix_at = Some(Instant::now());
             self.last_fix_age_s = Some(0.0);
-            return Some((t, fix.depth_m));
+            let descent = matches!(report.state, State::Descending | State::Stalled);
+            return descent.then_some((t, fix.depth_m));
         }
-        if report.rejected.is_some() {
+        if report.rejected.is_some() && !report.before_drop {
             push_bounded(&mut self.rejected, point);
         }
         None
@@ -136,14 +164,49 @@ impl LiveView {
                     Panes::Plan => Panes::Both,
                 }
             }
-            KeyCode::Char('d') => {
-                if !self.session.drop_now() {
+            KeyCode::Char('d') => match self.session.drop_now() {
+                Some(ev) => self.event = Some(ev),
+                None => {
                     self.status = Some("d: the drop is known already (or no time seen yet)".into());
                 }
-            }
+            },
+            KeyCode::Char('r') => match self.session.release_now() {
+                Some(ev) => {
+                    self.status = Some("release command noted".into());
+                    self.event = Some(ev);
+                }
+                None => {
+                    self.status = Some("r: a release was noted already (or no time seen yet)".into());
+                }
+            },
+            KeyCode::Char('b') => self.next_beacon(),
             _ => return false,
         }
         true
+    }
+
+    /// Follows the next beacon heard, keeping each beacon's drawn points.
+    pub fn next_beacon(&mut self) {
+        let before = self.session.beacon().map(str::to_string);
+        let Some(now) = self.session.cycle_beacon().map(str::to_string) else {
+            self.status = Some("b: no beacon heard yet".into());
+            return;
+        };
+        if before.as_deref() == Some(now.as_str()) {
+            self.status = Some(format!("b: {now} is the only beacon heard"));
+            return;
+        }
+        let mine = (
+            std::mem::take(&mut self.accepted),
+            std::mem::take(&mut self.rejected),
+            std::mem::take(&mut self.track),
+        );
+        if let Some(b) = before {
+            self.others.insert(b, mine);
+        }
+        let (a, r, t) = self.others.remove(&now).unwrap_or_default();
+        (self.accepted, self.rejected, self.track) = (a, r, t);
+        self.status = Some(format!("following beacon {now}"));
     }
 
     /// The wall-clock age of the last fix, updated; true when the shown second changed.
@@ -182,9 +245,12 @@ impl LiveView {
         n as f64 / span
     }
 
-    /// Whether the lander is down (nothing more to predict).
+    /// Whether the lander is down (nothing more to predict until the release).
     pub fn landed(&self) -> bool {
-        self.session.estimator().state() == State::Landed
+        matches!(
+            self.session.estimator().state(),
+            State::Landed | State::Releasing
+        )
     }
 }
 
@@ -204,8 +270,9 @@ fn push_bounded(v: &mut Vec<(f64, f64)>, p: (f64, f64)) {
 pub fn run(
     session: Session,
     feed: Feed,
-    spec: &SourceSpec,
+    spec: &[SourceSpec],
     mut log: Option<(LineFile, std::sync::Arc<std::sync::atomic::AtomicU64>)>,
+    mut events: Option<LineFile>,
     color: bool,
 ) -> Result<(), String> {
     let mut app = LiveView::new(session, spec, color);
@@ -274,6 +341,9 @@ pub fn run(
         app.record_errors = log
             .as_ref()
             .map_or(0, |(_, e)| e.load(std::sync::atomic::Ordering::Relaxed));
+        if let (Some(ev), Some(events)) = (app.event.take(), events.as_mut()) {
+            events.write_line(ev.line().as_bytes());
+        }
         dirty |= app.tick();
         if app.quit {
             break;

@@ -38,6 +38,8 @@ pub const MIN_HEIGHT: u16 = 24;
 pub const KEYS: &[(&str, &str)] = &[
     ("q", "quit"),
     ("d", "drop now"),
+    ("r", "release"),
+    ("b", "beacon"),
     ("v", "panes"),
     ("?", "help"),
 ];
@@ -106,10 +108,15 @@ pub fn render(frame: &mut Frame, app: &LiveView) {
 fn header(frame: &mut Frame, area: Rect, app: &LiveView) {
     let theme = app.theme;
     let state = app.session.estimator().state();
-    let state_text = match state {
+    let word = match state {
         State::Landed => format!("{PASS_SYMBOL} landed"),
+        State::Surfaced => format!("{PASS_SYMBOL} surfaced"),
         State::Stalled => "⚠ stalled".to_string(),
         s => s.word().to_string(),
+    };
+    let state_text = match app.session.beacon() {
+        Some(b) if app.session.beacons().len() > 1 => format!("{b} {word}"),
+        _ => word,
     };
     let room = (area.width as usize).saturating_sub(state_text.chars().count() + 1);
     let mut left = format!("lander live · {}", app.source);
@@ -191,6 +198,7 @@ fn side(frame: &mut Frame, area: Rect, app: &LiveView) {
             .map_or(String::new(), |el| format!(" ±{:.0}", el.semi_major_m));
         landing.push(Line::from(format!("lands E{le:.0} N{ln:.0}{r} m")));
     }
+    surfacing(&mut landing, app, &clock, now);
     let alarms = app.alarms();
     let mut alarm_lines: Vec<Line> = alarms
         .iter()
@@ -243,6 +251,48 @@ fn side(frame: &mut Frame, area: Rect, app: &LiveView) {
     frame.render_widget(Paragraph::new(feed).block(block(" Feed ")), c_area);
 }
 
+/// The surfacing lines of the side pane, once a release is known or the lander rises.
+fn surfacing(lines: &mut Vec<Line>, app: &LiveView, clock: &dyn Fn(f64) -> String, now: f64) {
+    let theme = app.theme;
+    let e = app.session.estimator().estimate();
+    if let Some(cmd) = e.release_cmd_t_s
+        && e.liftoff_t_s.is_none()
+    {
+        lines.push(Line::from(format!("release sent {}", clock(cmd))));
+    }
+    if let Some(t0) = e.liftoff_t_s {
+        lines.push(Line::from(format!("lift-off {}", clock(t0))));
+    }
+    let Some(eta) = e.eta_surface_s else {
+        return;
+    };
+    if app.session.estimator().state() == State::Surfaced {
+        lines.push(Line::styled(format!("surfaced {}", clock(eta)), theme.pass()));
+    } else {
+        lines.push(Line::from(vec![
+            Span::styled("up ", theme.dim()),
+            Span::styled(clock(eta), theme.title()),
+            Span::raw(format!(" in {}", hms(eta - now))),
+        ]));
+        if let (Some(p5), Some(p95)) = (e.eta_surface_p5_s, e.eta_surface_p95_s) {
+            let short = |t: f64| {
+                let c = clock(t);
+                c.get(..5).map_or(c.clone(), str::to_string)
+            };
+            lines.push(Line::from(format!("p5–p95 {}–{}", short(p5), short(p95))));
+        }
+    }
+    if let Some(k) = e.ascent_scale {
+        lines.push(Line::from(format!("ascent ×{k:.2} plan")));
+    }
+    if let (Some(se), Some(sn)) = (e.surface_east_m, e.surface_north_m) {
+        let r = e
+            .surface_ellipse
+            .map_or(String::new(), |el| format!(" ±{:.0}", el.semi_major_m));
+        lines.push(Line::from(format!("up at E{se:.0} N{sn:.0}{r} m")));
+    }
+}
+
 /// Points of the descent at time scale `k` (t min, −depth m).
 fn curve(app: &LiveView, k: f64) -> Vec<(f64, f64)> {
     app.session
@@ -254,13 +304,30 @@ fn curve(app: &LiveView, k: f64) -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// Whether the descent was fitted to fixes.
+fn e_fitted(app: &LiveView) -> bool {
+    app.session.estimator().estimate().fitted
+}
+
 fn depth_chart(frame: &mut Frame, area: Rect, app: &LiveView) {
     let theme = app.theme;
     let est = app.session.estimator();
     let nominal = est.nominal();
     let k = est.time_scale();
     let planned = curve(app, 1.0);
-    let fitted = curve(app, k);
+    let mut fitted: Vec<(f64, f64)> = if e_fitted(app) {
+        est.descent_curve(25.0)
+            .into_iter()
+            .map(|(t, z)| (t / 60.0, -z))
+            .collect()
+    } else {
+        curve(app, k)
+    };
+    fitted.extend(
+        est.ascent_curve(30.0)
+            .into_iter()
+            .map(|(t, z)| (t / 60.0, -z)),
+    );
     let e = est.estimate();
     // The band: the descent at the p5 and p95 landing times.
     let band: Vec<(f64, f64)> = match (e.eta_p5_s, e.eta_p95_s, e.fitted) {
