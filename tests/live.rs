@@ -371,7 +371,11 @@ fn recording_never_overwrites_and_the_log_feeds_compare() {
     let log_text = std::fs::read_to_string(&log).expect("dive log");
     let parsed = lander::divelog::parse(&log_text, "live-dive.csv").expect("a dive log");
     // The descent's accepted fixes: the ones on the seabed after the touchdown stay out.
-    assert!((650..700).contains(&parsed.points.len()), "{}", parsed.points.len());
+    assert!(
+        (650..700).contains(&parsed.points.len()),
+        "{}",
+        parsed.points.len()
+    );
     let shown = log.display().to_string();
     let (code, out, err) = common::run(&["compare", "--log", &shown, "--format", "json"]);
     assert_eq!(code, 0, "{err}");

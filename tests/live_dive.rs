@@ -29,7 +29,10 @@ fn current(path: &str, text: &str) {
 fn shipped_feeds_are_current() {
     let m = lander::mission::embedded();
     current(WHOLE, &whole_dive(&m, &DivePlan::shipped()).expect("dives"));
-    current(NO_RELEASE, &whole_dive(&m, &DivePlan::no_release()).expect("dives"));
+    current(
+        NO_RELEASE,
+        &whole_dive(&m, &DivePlan::no_release()).expect("dives"),
+    );
     let (deck, gga) = whole_dive_ranges(
         &m,
         &DivePlan::shipped(),
@@ -96,7 +99,10 @@ fn the_whole_dive_goes_through_every_state_and_predicts_the_surfacing() {
     );
     let liftoff = tl.liftoff_s.expect("fires");
     let surfacing = tl.surfacing_s.expect("surfaces");
-    assert!((f(&summary, "liftoff_t_s") - liftoff).abs() < 60.0, "{summary}");
+    assert!(
+        (f(&summary, "liftoff_t_s") - liftoff).abs() < 60.0,
+        "{summary}"
+    );
     assert!((f(&summary, "release_cmd_t_s") - tl.release_cmd_s).abs() < 1.0);
     assert!((f(&summary["touchdown"], "t_s") - tl.landing_s).abs() < 60.0);
     // After 30 % of the ascent the surfacing time is within 2 % of the ascent time and the
@@ -109,22 +115,40 @@ fn the_whole_dive_goes_through_every_state_and_predicts_the_surfacing() {
     assert!(late.len() > 100, "{}", late.len());
     for r in &late {
         let eta = f(r, "eta_surface_s");
-        assert!((eta - surfacing).abs() < 0.02 * ascent, "{eta} vs {surfacing}: {r}");
+        assert!(
+            (eta - surfacing).abs() < 0.02 * ascent,
+            "{eta} vs {surfacing}: {r}"
+        );
         assert!(f(r, "eta_surface_p5_s") <= eta && eta <= f(r, "eta_surface_p95_s"));
         assert!(r["eta_surface_utc"].is_string());
-        assert!((f(r, "ascent_scale") - plan.true_ascent_scale).abs() < 0.03, "{r}");
+        assert!(
+            (f(r, "ascent_scale") - plan.true_ascent_scale).abs() < 0.03,
+            "{r}"
+        );
         assert!(r["surface_ellipse"]["semi_major_m"].is_number());
         assert!(r["alarms"].as_array().expect("alarms").is_empty(), "{r}");
     }
     // The surfacing point: the landing point plus the drift on the way up (0.04, 0.03 m/s).
     let up_e = 0.04 * (tl.landing_s + ascent);
     let up_n = 0.03 * (tl.landing_s + ascent);
-    let (se, sn) = (f(&summary, "surface_east_m"), f(&summary, "surface_north_m"));
-    assert!((se - up_e).abs() < 60.0 && (sn - up_n).abs() < 60.0, "{se} {sn} vs {up_e} {up_n}");
-    assert!((f(&summary, "eta_surface_s") - surfacing).abs() < 30.0, "{summary}");
+    let (se, sn) = (
+        f(&summary, "surface_east_m"),
+        f(&summary, "surface_north_m"),
+    );
+    assert!(
+        (se - up_e).abs() < 60.0 && (sn - up_n).abs() < 60.0,
+        "{se} {sn} vs {up_e} {up_n}"
+    );
+    assert!(
+        (f(&summary, "eta_surface_s") - surfacing).abs() < 30.0,
+        "{summary}"
+    );
     // Without --release-at the lift-off is found from the fixes alone.
     let (fixes, summary) = replay(&[WHOLE], &[]);
-    assert!((f(&summary, "liftoff_t_s") - liftoff).abs() < 60.0, "{summary}");
+    assert!(
+        (f(&summary, "liftoff_t_s") - liftoff).abs() < 60.0,
+        "{summary}"
+    );
     assert!(summary["release_cmd_t_s"].is_null());
     assert!(!fixes.iter().any(|r| r["state"] == "releasing"));
 }
@@ -140,7 +164,10 @@ fn a_second_beacon_never_enters_the_landers_fit() {
     let rejected = lander.iter().filter(|r| r["accepted"] == false).count();
     assert!(rejected < 30, "{rejected}");
     assert_eq!(summary["beacon"], "B01");
-    assert!((f(&summary, "drag_scale") - 0.556).abs() < 0.01, "{summary}");
+    assert!(
+        (f(&summary, "drag_scale") - 0.556).abs() < 0.01,
+        "{summary}"
+    );
     let b: Vec<&str> = summary["beacons"]
         .as_array()
         .expect("beacons")
@@ -181,11 +208,20 @@ fn a_release_that_never_fires_raises_not_rising() {
         "{first} vs {}",
         tl.release_cmd_s
     );
-    assert!(summary["alarms"].as_array().expect("alarms").iter().any(|w| w == "not-rising"));
+    assert!(
+        summary["alarms"]
+            .as_array()
+            .expect("alarms")
+            .iter()
+            .any(|w| w == "not-rising")
+    );
     // Without a command there is nothing to miss.
     let (_, summary) = replay(&[NO_RELEASE], &[]);
     assert_eq!(summary["state"], "landed");
-    assert!(summary["alarms"].as_array().expect("alarms").is_empty(), "{summary}");
+    assert!(
+        summary["alarms"].as_array().expect("alarms").is_empty(),
+        "{summary}"
+    );
 }
 
 #[test]
@@ -194,17 +230,31 @@ fn deck_box_ranges_with_the_ships_gps_follow_the_whole_dive() {
     let plan = DivePlan::shipped();
     let tl = plan.timeline(&m).expect("dives");
     let drop = hms(plan.base.drop_utc_s);
-    let (fixes, summary) = replay(&[DECK, GGA], &["--drop-time", &drop, "--beacon", "RNG12.00"]);
+    let (fixes, summary) = replay(
+        &[DECK, GGA],
+        &["--drop-time", &drop, "--beacon", "RNG12.00"],
+    );
     assert_eq!(summary["beacon"], "RNG12.00");
     let c = &summary["counts"];
     assert!(f(c, "ranges") > 700.0, "{c}");
     assert!(f(&c["rejected_by"], "no-reply") >= 10.0, "{c}");
     assert!(f(&c["rejected_by"], "multipath") >= 10.0, "{c}");
-    assert!(fixes.iter().filter(|r| r["accepted"] == true).all(|r| r["slant_range_m"].is_number()));
+    assert!(
+        fixes
+            .iter()
+            .filter(|r| r["accepted"] == true)
+            .all(|r| r["slant_range_m"].is_number())
+    );
     assert_eq!(summary["state"], "surfaced", "{summary}");
-    assert!((f(&summary["touchdown"], "t_s") - tl.landing_s).abs() < 90.0, "{summary}");
+    assert!(
+        (f(&summary["touchdown"], "t_s") - tl.landing_s).abs() < 90.0,
+        "{summary}"
+    );
     let surfacing = tl.surfacing_s.expect("surfaces");
-    assert!((f(&summary, "eta_surface_s") - surfacing).abs() < 60.0, "{summary}");
+    assert!(
+        (f(&summary, "eta_surface_s") - surfacing).abs() < 60.0,
+        "{summary}"
+    );
     // The depths: the slant range less the horizontal distance, within a few metres deep down.
     let deep: Vec<_> = fixes
         .iter()
@@ -252,7 +302,10 @@ fn the_2021_log_declares_its_touchdown_from_sparse_fixes() {
     let td = f(&summary["touchdown"], "t_s");
     // Between the 95-min fix (5071 m) and the 105-min fix at the seabed.
     assert!((5700.0..=6300.0).contains(&td), "{td}");
-    assert!(fixes[..11].iter().all(|r| r["state"] == "descending"), "{fixes:?}");
+    assert!(
+        fixes[..11].iter().all(|r| r["state"] == "descending"),
+        "{fixes:?}"
+    );
 }
 
 #[test]
@@ -282,11 +335,23 @@ fn a_follower_of_the_recording_sees_the_recorders_estimates() {
     let tl = plan.timeline(&m).expect("dives");
     let cmd = hms(plan.base.drop_utc_s + tl.release_cmd_s);
     let (code, out, err) = common::run(&[
-        "live", "--replay", WHOLE, "--speed", "0", "--format", "json", "--record", &rec,
-        "--release-at", &cmd,
+        "live",
+        "--replay",
+        WHOLE,
+        "--speed",
+        "0",
+        "--format",
+        "json",
+        "--record",
+        &rec,
+        "--release-at",
+        &cmd,
     ]);
     assert_eq!(code, 0, "{err}");
-    let recorded: Vec<&str> = out.lines().filter(|l| l.contains("\"type\":\"fix\"")).collect();
+    let recorded: Vec<&str> = out
+        .lines()
+        .filter(|l| l.contains("\"type\":\"fix\""))
+        .collect();
     // The dive log carries the design and the site for `lander calibrate`.
     let log = std::fs::read_to_string(dir.path().join("live-dive.csv")).expect("dive log");
     let parsed = lander::divelog::parse(&log, "live-dive.csv").expect("a dive log");
@@ -296,7 +361,13 @@ fn a_follower_of_the_recording_sees_the_recorders_estimates() {
     // The follower: no --release-at; the recording says it.
     let raw = dir.path().join("live-raw.log");
     let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_lander"))
-        .args(["live", "--follow", &raw.display().to_string(), "--format", "json"])
+        .args([
+            "live",
+            "--follow",
+            &raw.display().to_string(),
+            "--format",
+            "json",
+        ])
         .env("NO_COLOR", "1")
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::null())
@@ -306,7 +377,10 @@ fn a_follower_of_the_recording_sees_the_recorders_estimates() {
     let (tx, rx) = std::sync::mpsc::channel();
     std::thread::spawn(move || {
         use std::io::BufRead;
-        for l in std::io::BufReader::new(stdout).lines().map_while(Result::ok) {
+        for l in std::io::BufReader::new(stdout)
+            .lines()
+            .map_while(Result::ok)
+        {
             if tx.send(l).is_err() {
                 break;
             }
@@ -326,7 +400,11 @@ fn a_follower_of_the_recording_sees_the_recorders_estimates() {
     for (a, b) in recorded.iter().zip(&followed) {
         assert_eq!(a, b);
     }
-    assert!(recorded.iter().any(|l| l.contains("\"state\":\"releasing\"")));
+    assert!(
+        recorded
+            .iter()
+            .any(|l| l.contains("\"state\":\"releasing\""))
+    );
 }
 
 /// The worst and the median relative landing-ETA error at the fixes after 40 % of the
@@ -335,8 +413,8 @@ fn eta_errors(plan: &DivePlan) -> Vec<f64> {
     let m = lander::mission::embedded();
     let tl = plan.timeline(&m).expect("dives");
     let text = whole_dive(&m, plan).expect("dives");
-    let mut s = lander::live::session::Session::new(&m, &m.design, m.site.depth_m, None)
-        .expect("lands");
+    let mut s =
+        lander::live::session::Session::new(&m, &m.design, m.site.depth_m, None).expect("lands");
     let mut errors = Vec::new();
     for l in text.lines() {
         let Some(r) = s.line(l.as_bytes()) else {
@@ -370,8 +448,16 @@ fn a_net_weight_that_changes_with_depth_keeps_the_eta_within_2_percent() {
             let e = eta_errors(&plan);
             assert!(e.len() > 300, "{w}: {} fixes", e.len());
             let worst = e.iter().copied().fold(0.0, f64::max);
-            eprintln!("weight change {w:+.2} seed {seed}: worst {:.2} % over {} fixes", 100.0 * worst, e.len());
-            assert!(worst < 0.02, "weight change {w}, seed {seed}: worst {:.2} %", 100.0 * worst);
+            eprintln!(
+                "weight change {w:+.2} seed {seed}: worst {:.2} % over {} fixes",
+                100.0 * worst,
+                e.len()
+            );
+            assert!(
+                worst < 0.02,
+                "weight change {w}, seed {seed}: worst {:.2} %",
+                100.0 * worst
+            );
             all.extend(e);
         }
     }

@@ -117,3 +117,62 @@ fn docs_capture_is_current() {
         "docs/src/live.md capture is stale; LANDER_BLESS=1 cargo test --test live_view:\n{screen}"
     );
 }
+
+#[test]
+fn whole_dive_shows_the_surfacing_and_b_follows_the_other_beacon() {
+    let m = lander::mission::embedded();
+    let s = Session::new(&m, &m.design, m.site.depth_m, None).expect("lands");
+    let spec = SourceSpec::Replay {
+        paths: vec!["assets/live/whole-dive.nmea".into()],
+        speed: 0.0,
+    };
+    let mut v = LiveView::new(s, &[spec], false);
+    let text = std::fs::read_to_string("assets/live/whole-dive.nmea").expect("feed");
+    let lines: Vec<&str> = text.lines().collect();
+    // Two thirds in: rising, with the surfacing predicted.
+    let at = lines.len() * 5 / 6;
+    for l in &lines[..at] {
+        v.line(l.as_bytes());
+    }
+    v.last_fix_age_s = Some(0.0);
+    let screen = draw(&v, 80, 24);
+    for want in [
+        "B01 ascending",
+        "lift-off",
+        "up ",
+        "ascent ×0.9",
+        "up at E",
+        "r release",
+        "b beacon",
+    ] {
+        assert!(screen.contains(want), "{want} missing:\n{screen}");
+    }
+    let key = |v: &mut LiveView, c: char| {
+        v.key(
+            crossterm::event::KeyCode::Char(c),
+            crossterm::event::KeyModifiers::NONE,
+        )
+    };
+    // r after the lift-off is still noted (the command time), and recorded as an event.
+    key(&mut v, 'r');
+    let ev = v.event.take().expect("an event for the raw log");
+    assert!(
+        ev.line().starts_with("# lander: release-at "),
+        "{}",
+        ev.line()
+    );
+    key(&mut v, 'r');
+    assert!(v.event.is_none(), "a second release is refused");
+    key(&mut v, 'b');
+    assert_eq!(v.session.beacon(), Some("B07"));
+    let screen = draw(&v, 80, 24);
+    assert!(screen.contains("B07"), "{screen}");
+    assert!(!v.accepted.is_empty(), "the rosette's own fixes are drawn");
+    key(&mut v, 'b');
+    assert_eq!(v.session.beacon(), Some("B01"));
+    for l in &lines[at..] {
+        v.line(l.as_bytes());
+    }
+    let screen = draw(&v, 80, 24);
+    assert!(screen.contains("surfaced"), "{screen}");
+}

@@ -101,9 +101,8 @@ impl SourceArgs {
                 speed: self.speed,
             });
         }
-        let combined = specs.len() == 2
-            && self.serial.is_some()
-            && (self.udp.is_some() || self.tcp.is_some());
+        let combined =
+            specs.len() == 2 && self.serial.is_some() && (self.udp.is_some() || self.tcp.is_some());
         if specs.is_empty() {
             return Err(CliError::Usage(
                 "give a source: --udp, --tcp, --serial, --follow or --replay".into(),
@@ -209,7 +208,10 @@ pub fn run(a: &LiveArgs) -> Result<ExitCode, CliError> {
     let release = a
         .release_at
         .as_deref()
-        .map(|t| parse_drop_time(t).map_err(|e| CliError::Usage(e.replace("--drop-time", "--release-at"))))
+        .map(|t| {
+            parse_drop_time(t)
+                .map_err(|e| CliError::Usage(e.replace("--drop-time", "--release-at")))
+        })
         .transpose()?;
     if let Some(b) = &a.beacon
         && (b.trim().is_empty() || b.len() > 64)
@@ -233,7 +235,8 @@ pub fn run(a: &LiveArgs) -> Result<ExitCode, CliError> {
                 r.raw.write_line(OperatorEvent::Drop(t).line().as_bytes());
             }
             if let Some(t) = release {
-                r.raw.write_line(OperatorEvent::Release(t).line().as_bytes());
+                r.raw
+                    .write_line(OperatorEvent::Release(t).line().as_bytes());
             }
             let events = r.raw.try_clone().map_err(CliError::Usage)?;
             (Some(r.raw), Some((r.log, r.errors)), Some(events))
@@ -412,8 +415,15 @@ pub fn text_line(s: &Session, r: &Report) -> String {
         line.push_str(&format!("  release sent T+{}", hms(cmd)));
     }
     if let Some(up) = e.eta_surface_s {
-        let clock = s.utc_of(up).map_or_else(|| format!("T+{}", hms(up)), |u| format_utc(u)[..8].to_string());
-        let word = if r.state == State::Surfaced { "surfaced" } else { "surfaces" };
+        let clock = s.utc_of(up).map_or_else(
+            || format!("T+{}", hms(up)),
+            |u| format_utc(u)[..8].to_string(),
+        );
+        let word = if r.state == State::Surfaced {
+            "surfaced"
+        } else {
+            "surfaces"
+        };
         line.push_str(&format!("  {word} {clock}"));
         if let (Some(p5), Some(p95)) = (e.eta_surface_p5_s, e.eta_surface_p95_s)
             && p95 > p5
@@ -473,10 +483,17 @@ fn summary_text(s: &session::Summary, dropped: u64, errors: u64) -> String {
             out.push_str(&format!(", ascent ×{k:.3} the planned speed"));
         }
     } else if let Some(cmd) = s.release_cmd_t_s {
-        out.push_str(&format!("\n  release sent T+{}, no lift-off seen", hms(cmd)));
+        out.push_str(&format!(
+            "\n  release sent T+{}, no lift-off seen",
+            hms(cmd)
+        ));
     }
     if let Some(up) = s.eta_surface_s {
-        let word = if s.state == State::Surfaced { "surfaced" } else { "predicted surfacing" };
+        let word = if s.state == State::Surfaced {
+            "surfaced"
+        } else {
+            "predicted surfacing"
+        };
         out.push_str(&format!("\n  {word} T+{}", hms(up)));
         if let (Some(e), Some(n)) = (s.surface_east_m, s.surface_north_m) {
             out.push_str(&format!(", E {e:.0} N {n:.0} m of the drop point"));
@@ -486,7 +503,15 @@ fn summary_text(s: &session::Summary, dropped: u64, errors: u64) -> String {
         let list: Vec<String> = s
             .beacons
             .iter()
-            .map(|b| format!("{} {} fixes ({} accepted, {})", b.beacon, b.fixes, b.accepted, b.state.word()))
+            .map(|b| {
+                format!(
+                    "{} {} fixes ({} accepted, {})",
+                    b.beacon,
+                    b.fixes,
+                    b.accepted,
+                    b.state.word()
+                )
+            })
             .collect();
         out.push_str(&format!("\n  beacons: {}", list.join("; ")));
     }

@@ -207,7 +207,10 @@ mod tests {
     #[test]
     fn lift_off_needs_three_rising_fixes_beyond_the_noise() {
         let b = 5000.0;
-        assert!(!lifted_off(&[(0.0, b), (10.0, b - 10.0), (20.0, b - 20.0)], b));
+        assert!(!lifted_off(
+            &[(0.0, b), (10.0, b - 10.0), (20.0, b - 20.0)],
+            b
+        ));
         assert!(lifted_off(
             &[(0.0, b - 200.0), (10.0, b - 210.0), (20.0, b - 220.0)],
             b

@@ -183,7 +183,6 @@ impl Nominal {
     }
 }
 
-
 /// The nominal descent by depth: `A(z)` and `B(z)` (module docs) every [`DEPTH_STEP_M`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct DepthTable {
@@ -209,7 +208,9 @@ impl DepthTable {
                 j += 1;
             }
             let t = match (depth.get(j), depth.get(j + 1)) {
-                (Some(&a), Some(&b)) if b > a => (j as f64 + ((z - a) / (b - a)).clamp(0.0, 1.0)) * TABLE_DT_S,
+                (Some(&a), Some(&b)) if b > a => {
+                    (j as f64 + ((z - a) / (b - a)).clamp(0.0, 1.0)) * TABLE_DT_S
+                }
                 _ => j as f64 * TABLE_DT_S,
             };
             time.push(t.min(nominal.landing_s));
@@ -374,9 +375,6 @@ impl NominalAscent {
 
     /// Upward speed leaving the seabed, m/s (the terminal ascent speed).
     pub fn start_velocity_m_s(&self) -> f64 {
-        self.velocity_m_s
-            .iter()
-            .copied()
-            .fold(0.0, f64::max)
+        self.velocity_m_s.iter().copied().fold(0.0, f64::max)
     }
 }

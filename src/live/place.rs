@@ -156,7 +156,10 @@ mod tests {
         let d = observed(&pts, 590.0).expect("drift");
         assert!((d.velocity_m_s.0 - 0.1).abs() < 1e-9);
         let ((e, n), el) = project(&d, 1000.0, None, 0.0);
-        assert!((e - 159.0).abs() < 1e-6 && (n + 79.5).abs() < 1e-6, "{e} {n}");
+        assert!(
+            (e - 159.0).abs() < 1e-6 && (n + 79.5).abs() < 1e-6,
+            "{e} {n}"
+        );
         assert!(el.semi_major_m < 1e-6);
         let ((e, _), el) = project(&d, 1000.0, Some((20.0, 0.0)), 100.0);
         assert!((e - 79.0).abs() < 1e-6, "{e}");

@@ -23,9 +23,16 @@ pub fn harmonic_mean_m_s(mission: &Mission, depth_m: f64) -> Option<f64> {
     let mut slowness = 0.0;
     for i in 0..n {
         let z = (i as f64 + 0.5) * dz;
-        let j = w.depth_m.partition_point(|d| *d <= z).clamp(1, w.depth_m.len() - 1);
+        let j = w
+            .depth_m
+            .partition_point(|d| *d <= z)
+            .clamp(1, w.depth_m.len() - 1);
         let (z0, z1) = (w.depth_m[j - 1], w.depth_m[j]);
-        let u = if z1 > z0 { ((z - z0) / (z1 - z0)).clamp(0.0, 1.0) } else { 0.0 };
+        let u = if z1 > z0 {
+            ((z - z0) / (z1 - z0)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
         let lerp = |v: &[f64]| v.get(j - 1).zip(v.get(j)).map(|(a, b)| a + u * (b - a));
         let (s, t) = (lerp(&w.salinity)?, lerp(&w.temperature_c)?);
         let sa = match w.salinity_scale {

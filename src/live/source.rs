@@ -507,7 +507,10 @@ fn replay(file: std::fs::File, speed: f64, mut s: Sender) {
 /// into `buf` without its line ending; false at the end of the input.
 fn read_line_bounded<R: BufRead>(r: &mut R, buf: &mut Vec<u8>) -> std::io::Result<bool> {
     buf.clear();
-    let n = r.by_ref().take(MAX_READ_LINE as u64).read_until(b'\n', buf)?;
+    let n = r
+        .by_ref()
+        .take(MAX_READ_LINE as u64)
+        .read_until(b'\n', buf)?;
     if n == 0 {
         return Ok(false);
     }
@@ -576,9 +579,7 @@ fn replay_merged(files: Vec<std::fs::File>, speed: f64, mut s: Sender) {
             m
         })
         .collect();
-    let reference = inputs
-        .iter()
-        .find_map(|m| m.last_tod);
+    let reference = inputs.iter().find_map(|m| m.last_tod);
     if let Some(r0) = reference {
         for m in &mut inputs {
             if let (Some(t0), Some(next)) = (m.last_tod, m.next.as_mut()) {

@@ -221,14 +221,32 @@ mod tests {
     #[test]
     fn every_alarm_has_a_word_a_symbol_and_a_short_form() {
         let all = [
-            Alarm::NoFix { age_s: 61.0, limit_s: 60.0 },
+            Alarm::NoFix {
+                age_s: 61.0,
+                limit_s: 60.0,
+            },
             Alarm::Stalled { depth_m: 1500.0 },
-            Alarm::LandingSpeed { subsidence_mm: 50.0, limit_mm: 45.0 },
-            Alarm::OutsideRadius { distance_m: 900.0, radius_m: 800.0 },
-            Alarm::DescentTime { eta_s: 12000.0, limit_s: 10800.0 },
-            Alarm::NotRising { since_s: 400.0, limit_s: 300.0 },
+            Alarm::LandingSpeed {
+                subsidence_mm: 50.0,
+                limit_mm: 45.0,
+            },
+            Alarm::OutsideRadius {
+                distance_m: 900.0,
+                radius_m: 800.0,
+            },
+            Alarm::DescentTime {
+                eta_s: 12000.0,
+                limit_s: 10800.0,
+            },
+            Alarm::NotRising {
+                since_s: 400.0,
+                limit_s: 300.0,
+            },
             Alarm::SlowAscent { ratio: 1.35 },
-            Alarm::SurfacingFar { distance_m: 2500.0, radius_m: 2000.0 },
+            Alarm::SurfacingFar {
+                distance_m: 2500.0,
+                radius_m: 2000.0,
+            },
         ];
         let mut words: Vec<&str> = all.iter().map(Alarm::word).collect();
         words.dedup();

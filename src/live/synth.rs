@@ -372,12 +372,15 @@ impl DivePlan {
     /// The moments of the dive, s since the drop.
     pub fn timeline(&self, mission: &Mission) -> Result<Timeline, String> {
         let nominal = Nominal::new(mission, &mission.design, mission.site.depth_m)?;
-        let ascent = super::nominal::NominalAscent::new(mission, &mission.design, mission.site.depth_m)?;
+        let ascent =
+            super::nominal::NominalAscent::new(mission, &mission.design, mission.site.depth_m)?;
         let k = (nominal.drag_scale / self.base.true_drag_scale).sqrt();
         let descent = TrueDescent::new(&nominal, k, self.weight_change);
         let landing_s = descent.landing_s;
         let release_cmd_s = landing_s + self.bottom_s;
-        let liftoff_s = self.release_fires.then_some(release_cmd_s + self.release_delay_s);
+        let liftoff_s = self
+            .release_fires
+            .then_some(release_cmd_s + self.release_delay_s);
         let surfacing_s = liftoff_s.map(|l| l + ascent.surface_s / self.true_ascent_scale);
         let end_s = surfacing_s.unwrap_or(release_cmd_s) + self.after_s;
         Ok(Timeline {
@@ -413,7 +416,9 @@ impl Timeline {
     /// The lander's true depth at `t_s`, m, for a true ascent scale `ka`.
     pub fn depth_m(&self, t_s: f64, ka: f64) -> f64 {
         match self.liftoff_s {
-            Some(l) if t_s > l => (self.descent.seabed_m - self.ascent.at(ka * (t_s - l)).0).max(0.0),
+            Some(l) if t_s > l => {
+                (self.descent.seabed_m - self.ascent.at(ka * (t_s - l)).0).max(0.0)
+            }
             _ => self.descent.depth_m(t_s),
         }
     }
@@ -439,7 +444,9 @@ pub fn whole_dive(mission: &Mission, plan: &DivePlan) -> Result<String, String> 
     let p = &plan.base;
     let mut rng = ChaCha8Rng::seed_from_u64(p.seed);
     let mut out = String::new();
-    out.push_str("# lander synthetic whole-dive USBL feed (src/live/synth.rs); see assets/live/README.md\n");
+    out.push_str(
+        "# lander synthetic whole-dive USBL feed (src/live/synth.rs); see assets/live/README.md\n",
+    );
     let (lat0, lon0) = p.ship_start_deg;
     let step = p.fix_interval_s.min(p.ship_interval_s);
     let start = -2.0 * step;
@@ -461,7 +468,10 @@ pub fn whole_dive(mission: &Mission, plan: &DivePlan) -> Result<String, String> 
             )));
             out.push('\n');
             let heading = 26.6 + 2.0 * normal(&mut rng);
-            out.push_str(&with_checksum(&format!("HEHDT,{:.1},T", heading.rem_euclid(360.0))));
+            out.push_str(&with_checksum(&format!(
+                "HEHDT,{:.1},T",
+                heading.rem_euclid(360.0)
+            )));
             out.push('\n');
         }
         if !i.is_multiple_of(fix_every) || t < 0.0 {
@@ -571,14 +581,18 @@ pub fn whole_dive_ranges(
             }
             format!("{two_way:.4}")
         };
-        deck.push_str(&format!("{stamp} RNG: TX = 12.00 RX = 12.00 TIME = {time}\n"));
+        deck.push_str(&format!(
+            "{stamp} RNG: TX = 12.00 RX = 12.00 TIME = {time}\n"
+        ));
         if let Some(r) = plan.rosette
             && let Some(rz) = r.depth_m(t)
             && pings.is_multiple_of(5)
         {
             let rs = (rz * rz + r.east_m * r.east_m).sqrt();
             let tw = 2.0 * rs / sound_speed_m_s + turn_time_s + 0.002 * normal(&mut rng);
-            deck.push_str(&format!("{stamp} RNG: TX = 12.00 RX = 11.50 TIME = {tw:.4}\n"));
+            deck.push_str(&format!(
+                "{stamp} RNG: TX = 12.00 RX = 11.50 TIME = {tw:.4}\n"
+            ));
         }
     }
     Ok((deck, gga))

@@ -176,7 +176,8 @@ impl LiveView {
                     self.event = Some(ev);
                 }
                 None => {
-                    self.status = Some("r: a release was noted already (or no time seen yet)".into());
+                    self.status =
+                        Some("r: a release was noted already (or no time seen yet)".into());
                 }
             },
             KeyCode::Char('b') => self.next_beacon(),

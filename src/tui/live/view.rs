@@ -267,7 +267,10 @@ fn surfacing(lines: &mut Vec<Line>, app: &LiveView, clock: &dyn Fn(f64) -> Strin
         return;
     };
     if app.session.estimator().state() == State::Surfaced {
-        lines.push(Line::styled(format!("surfaced {}", clock(eta)), theme.pass()));
+        lines.push(Line::styled(
+            format!("surfaced {}", clock(eta)),
+            theme.pass(),
+        ));
     } else {
         lines.push(Line::from(vec![
             Span::styled("up ", theme.dim()),

@@ -1,0 +1,310 @@
+//! What a session says: the JSON Lines record of each fix, the end-of-input summary and the
+//! dive log's `# dive:` line.
+
+use serde::Serialize;
+
+use super::{Counts, Report, Session, format_utc};
+use crate::live::estimate::{Alarm, Ellipse, State, Touchdown};
+
+impl Session {
+    /// The end-of-input summary of the followed beacon, with a full calibration of its accepted
+    /// fixes ([`crate::calibrate::calibrate`], the `lander calibrate` fit) as a cross-check.
+    pub fn summary(&self) -> Summary {
+        let e = self.estimator().estimate().clone();
+        let kept = self.estimator().kept();
+        let descent: Vec<_> = match self.estimator().touchdown() {
+            Some(td) => kept.iter().filter(|p| p.t_s <= td.t_s + 1.0).collect(),
+            None => kept.iter().collect(),
+        };
+        let calibrate = if descent.len() >= 3 {
+            let step = descent
+                .len()
+                .div_ceil(crate::live::estimate::MAX_FIT_POINTS)
+                .max(1);
+            let mut points: Vec<crate::divelog::LogPoint> = descent
+                .iter()
+                .step_by(step)
+                .map(|p| crate::divelog::LogPoint {
+                    t_s: p.t_s,
+                    depth_m: p.depth_m,
+                })
+                .collect();
+            points.dedup_by(|a, b| a.t_s <= b.t_s);
+            let log = crate::divelog::DiveLog {
+                name: "the accepted fixes".into(),
+                points,
+                dive: crate::divelog::DiveInfo::default(),
+            };
+            Some(
+                crate::calibrate::calibrate(
+                    &self.mission,
+                    &self.design,
+                    self.depth_m,
+                    &log,
+                    crate::calibrate::FitKind::Drag,
+                )
+                .map(|c| c.drag_scale)
+                .map_err(|e| e.to_string()),
+            )
+        } else {
+            None
+        };
+        Summary {
+            kind: "summary",
+            beacon: self.beacon().map(str::to_string),
+            beacons: self
+                .dives
+                .iter()
+                .map(|d| BeaconSummary {
+                    beacon: d.beacon.clone(),
+                    fixes: self.counts.by_beacon.get(&d.beacon).copied().unwrap_or(0),
+                    accepted: d.estimator.kept().len() as u64,
+                    state: d.estimator.state(),
+                })
+                .collect(),
+            state: self.estimator().state(),
+            drop_utc: self.track().drop_utc_s().map(format_utc),
+            counts: self.counts.clone(),
+            touchdown: self.estimator().touchdown().copied(),
+            drag_scale: e.drag_scale,
+            drag_scale_sd: e.drag_scale_sd,
+            rms_m: e.rms_m,
+            eta_s: e.eta_s,
+            eta_p5_s: e.eta_p5_s,
+            eta_p95_s: e.eta_p95_s,
+            landing_east_m: e.landing_east_m,
+            landing_north_m: e.landing_north_m,
+            release_cmd_t_s: e.release_cmd_t_s,
+            liftoff_t_s: e.liftoff_t_s,
+            ascent_scale: e.ascent_scale,
+            eta_surface_s: e.eta_surface_s,
+            eta_surface_p5_s: e.eta_surface_p5_s,
+            eta_surface_p95_s: e.eta_surface_p95_s,
+            surface_east_m: e.surface_east_m,
+            surface_north_m: e.surface_north_m,
+            alarms: self
+                .estimator()
+                .alarms(self.estimator().last_fix_s())
+                .iter()
+                .map(Alarm::word)
+                .collect(),
+            calibrate_drag_scale: calibrate.as_ref().and_then(|r| r.as_ref().ok().copied()),
+            calibrate_refused: calibrate.and_then(|r| r.err()),
+        }
+    }
+
+    /// The UTC time of day of `t_s` since the followed beacon's drop, s, when known.
+    pub fn utc_of(&self, t_s: f64) -> Option<f64> {
+        self.track()
+            .drop_utc_s()
+            .filter(|_| self.last_utc_s.is_some())
+            .map(|d| (d + t_s).rem_euclid(86_400.0))
+    }
+
+    /// The `# dive:` line of a dive log of this session (the format `lander calibrate` reads
+    /// for several dives, [`crate::divelog`]): the design and the site depth.
+    pub fn dive_line(&self) -> String {
+        format!(
+            "{}spheres = {}, ballast_kg = {}, plate_area_m2 = {}, depth_m = {}",
+            crate::divelog::DIVE_LINE_PREFIX.to_string() + " ",
+            self.design.spheres,
+            self.design.ballast_kg,
+            self.design.plate_area_m2,
+            self.depth_m
+        )
+    }
+
+    /// The JSON Lines record of a report.
+    pub fn record(&self, r: &Report) -> FixRecord {
+        let e = &r.estimate;
+        let fix = r.fix.as_ref();
+        let utc = |t: Option<f64>| t.and_then(|t| r.utc_of(t)).map(format_utc);
+        FixRecord {
+            kind: "fix",
+            beacon: r.beacon.clone(),
+            utc: fix.and_then(|f| f.utc_s).map(format_utc),
+            t_s: fix.and_then(|f| f.t_s),
+            depth_m: fix.map(|f| f.depth_m),
+            east_m: fix.and_then(|f| f.east_m),
+            north_m: fix.and_then(|f| f.north_m),
+            slant_range_m: r.slant_range_m,
+            accepted: fix.is_some_and(|f| f.accepted()),
+            before_drop: r.before_drop,
+            rejected_because: r.rejected.as_ref().map(|(_, m)| m.clone()),
+            rejected_word: r.rejected.as_ref().map(|(w, _)| *w),
+            state: r.state,
+            eta_s: e.eta_s,
+            eta_p5_s: e.eta_p5_s,
+            eta_p95_s: e.eta_p95_s,
+            eta_utc: utc(e.eta_s),
+            drag_scale: e.drag_scale,
+            drag_scale_sd: e.drag_scale_sd,
+            fitted: e.fitted,
+            landing_velocity_m_s: e.landing_velocity_m_s,
+            subsidence_mm: e.subsidence_mm,
+            landing_east_m: e.landing_east_m,
+            landing_north_m: e.landing_north_m,
+            ellipse: e.ellipse,
+            release_cmd_t_s: e.release_cmd_t_s,
+            liftoff_t_s: e.liftoff_t_s,
+            ascent_scale: e.ascent_scale,
+            eta_surface_s: e.eta_surface_s,
+            eta_surface_p5_s: e.eta_surface_p5_s,
+            eta_surface_p95_s: e.eta_surface_p95_s,
+            eta_surface_utc: utc(e.eta_surface_s),
+            surface_east_m: e.surface_east_m,
+            surface_north_m: e.surface_north_m,
+            surface_ellipse: e.surface_ellipse,
+            alarms: r.alarms.iter().map(Alarm::word).collect(),
+        }
+    }
+}
+
+/// One JSON Lines object per fix (`--format json`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FixRecord {
+    /// `fix`.
+    #[serde(rename = "type")]
+    pub kind: &'static str,
+    /// The beacon (transponder) id; `RNG<kHz>` for a deck box's release.
+    pub beacon: String,
+    /// UTC time of the fix, `HH:MM:SS.ss`.
+    pub utc: Option<String>,
+    /// Time since the drop, s.
+    pub t_s: Option<f64>,
+    /// Depth, m.
+    pub depth_m: Option<f64>,
+    /// East of the drop point, m.
+    pub east_m: Option<f64>,
+    /// North of the drop point, m.
+    pub north_m: Option<f64>,
+    /// Slant range of a deck-box reply, m.
+    pub slant_range_m: Option<f64>,
+    /// Whether the fix was used.
+    pub accepted: bool,
+    /// Heard before the drop (shown, not used; `rejected_word` is `before-drop`).
+    pub before_drop: bool,
+    /// Why not, in words.
+    pub rejected_because: Option<String>,
+    /// Why not, one word.
+    pub rejected_word: Option<&'static str>,
+    /// `waiting|descending|landed|releasing|ascending|surfaced|stalled`.
+    pub state: State,
+    /// Predicted landing time since the drop, s.
+    pub eta_s: Option<f64>,
+    /// Its 5th percentile, s.
+    pub eta_p5_s: Option<f64>,
+    /// Its 95th percentile, s.
+    pub eta_p95_s: Option<f64>,
+    /// Predicted landing, UTC.
+    pub eta_utc: Option<String>,
+    /// Fitted drag scale.
+    pub drag_scale: Option<f64>,
+    /// Its standard deviation.
+    pub drag_scale_sd: Option<f64>,
+    /// Whether the drag scale was fitted to fixes (false: the mission's).
+    pub fitted: bool,
+    /// Predicted landing speed, m/s.
+    pub landing_velocity_m_s: Option<f64>,
+    /// Predicted subsidence, mm (Eq. 12).
+    pub subsidence_mm: Option<f64>,
+    /// Predicted landing point east of the drop point, m.
+    pub landing_east_m: Option<f64>,
+    /// North, m.
+    pub landing_north_m: Option<f64>,
+    /// 95 % error ellipse of the landing point.
+    pub ellipse: Option<Ellipse>,
+    /// Release command, s since the drop.
+    pub release_cmd_t_s: Option<f64>,
+    /// Lift-off, s since the drop.
+    pub liftoff_t_s: Option<f64>,
+    /// Refitted ascent speed over the planned one.
+    pub ascent_scale: Option<f64>,
+    /// Predicted (or observed) surfacing, s since the drop.
+    pub eta_surface_s: Option<f64>,
+    /// Its 5th percentile, s.
+    pub eta_surface_p5_s: Option<f64>,
+    /// Its 95th percentile, s.
+    pub eta_surface_p95_s: Option<f64>,
+    /// Predicted surfacing, UTC.
+    pub eta_surface_utc: Option<String>,
+    /// Predicted surfacing point east of the drop point, m.
+    pub surface_east_m: Option<f64>,
+    /// North, m.
+    pub surface_north_m: Option<f64>,
+    /// 95 % error ellipse of the surfacing point.
+    pub surface_ellipse: Option<Ellipse>,
+    /// Alarm words.
+    pub alarms: Vec<&'static str>,
+}
+
+/// The object printed at the end of input.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Summary {
+    /// `summary`.
+    #[serde(rename = "type")]
+    pub kind: &'static str,
+    /// The followed beacon.
+    pub beacon: Option<String>,
+    /// Every beacon heard.
+    pub beacons: Vec<BeaconSummary>,
+    /// Final state.
+    pub state: State,
+    /// UTC time of the drop.
+    pub drop_utc: Option<String>,
+    /// Everything counted.
+    pub counts: Counts,
+    /// The touchdown, when seen.
+    pub touchdown: Option<Touchdown>,
+    /// Last fitted drag scale.
+    pub drag_scale: Option<f64>,
+    /// Its standard deviation.
+    pub drag_scale_sd: Option<f64>,
+    /// RMS depth residual, m.
+    pub rms_m: Option<f64>,
+    /// Last predicted landing, s since the drop.
+    pub eta_s: Option<f64>,
+    /// Its 5th percentile, s.
+    pub eta_p5_s: Option<f64>,
+    /// Its 95th percentile, s.
+    pub eta_p95_s: Option<f64>,
+    /// Landing point east, m.
+    pub landing_east_m: Option<f64>,
+    /// Landing point north, m.
+    pub landing_north_m: Option<f64>,
+    /// Release command, s since the drop.
+    pub release_cmd_t_s: Option<f64>,
+    /// Lift-off, s since the drop.
+    pub liftoff_t_s: Option<f64>,
+    /// Refitted ascent speed over the planned one.
+    pub ascent_scale: Option<f64>,
+    /// Surfacing, s since the drop.
+    pub eta_surface_s: Option<f64>,
+    /// Its 5th percentile, s.
+    pub eta_surface_p5_s: Option<f64>,
+    /// Its 95th percentile, s.
+    pub eta_surface_p95_s: Option<f64>,
+    /// Surfacing point east, m.
+    pub surface_east_m: Option<f64>,
+    /// North, m.
+    pub surface_north_m: Option<f64>,
+    /// Alarm words at the last fix.
+    pub alarms: Vec<&'static str>,
+    /// Drag scale `lander calibrate` fits to the accepted descent fixes.
+    pub calibrate_drag_scale: Option<f64>,
+    /// Why that calibration was refused.
+    pub calibrate_refused: Option<String>,
+}
+
+/// One beacon in the summary.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BeaconSummary {
+    /// The id.
+    pub beacon: String,
+    /// Fixes heard.
+    pub fixes: u64,
+    /// Fixes accepted.
+    pub accepted: u64,
+    /// Its state.
+    pub state: State,
+}
