@@ -300,8 +300,9 @@ fn the_2021_log_declares_its_touchdown_from_sparse_fixes() {
     assert_eq!(f(last, "t_s"), 6300.0);
     assert_eq!(last["state"], "landed", "{last}");
     let td = f(&summary["touchdown"], "t_s");
-    // Between the 95-min fix (5071 m) and the 105-min fix at the seabed.
-    assert!((5700.0..=6300.0).contains(&td), "{td}");
+    // Between the 95-min fix (5071 m) and the 105-min fix at the seabed: the last 62 m at the
+    // fitted landing speed (about 0.8 m/s) after the 95-min fix.
+    assert!((5720.0..=5900.0).contains(&td), "{td}");
     assert!(
         fixes[..11].iter().all(|r| r["state"] == "descending"),
         "{fixes:?}"

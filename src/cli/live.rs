@@ -391,6 +391,9 @@ pub fn text_line(s: &Session, r: &Report) -> String {
                 line.push_str(&format!("  landed {c} (T+{})", hms(eta)));
             }
             (_, Some(c)) => line.push_str(&format!("  ETA {c} in {}", hms(eta - now))),
+            (State::Landed | State::Releasing | State::Ascending | State::Surfaced, None) => {
+                line.push_str(&format!("  landed T+{}", hms(eta)));
+            }
             (_, None) => line.push_str(&format!("  ETA T+{} in {}", hms(eta), hms(eta - now))),
         }
         if let (Some(p5), Some(p95)) = (e.eta_p5_s, e.eta_p95_s)

@@ -31,14 +31,12 @@ impl Estimator {
         if last.t_s - prev.t_s < SPARSE_GAP_S || last.depth_m < seabed - 2.0 * sigma {
             return false;
         }
+        // The predicted landing, or where the fitted landing speed from the fix before reaches
+        // this fix's depth when that is sooner, kept between the two fixes.
+        let v = self.fitted_speed_m_s(seabed);
+        let reach = prev.t_s + (last.depth_m - prev.depth_m).max(0.0) / v.max(1e-3);
         let predicted = self.estimate.eta_s.unwrap_or(last.t_s);
-        let t_land = predicted.clamp(prev.t_s, last.t_s);
-        let v = if t_land > prev.t_s && last.depth_m > prev.depth_m {
-            ((last.depth_m.min(seabed) - prev.depth_m) / (t_land - prev.t_s))
-                .min(self.fitted_speed_m_s(seabed) * 2.0)
-        } else {
-            self.fitted_speed_m_s(seabed)
-        };
+        let t_land = predicted.min(reach).clamp(prev.t_s, last.t_s);
         self.landed(Touchdown {
             t_s: t_land,
             depth_m: last.depth_m,

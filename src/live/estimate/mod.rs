@@ -557,7 +557,7 @@ impl Estimator {
     }
 
     /// The fitted speed at `depth_m`, m/s.
-    fn fitted_speed_m_s(&self, depth_m: f64) -> f64 {
+    pub(super) fn fitted_speed_m_s(&self, depth_m: f64) -> f64 {
         let (a0, _) = self.table.at(depth_m);
         let v0 = self.nominal.at(a0).1;
         let u = (depth_m / self.nominal.seabed_m).clamp(0.0, 1.0);
