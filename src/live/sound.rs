@@ -15,7 +15,8 @@ const STEP_M: f64 = 10.0;
 /// is a profile (`teos10` or a cast); `None` for constant water or a profile TEOS-10 refuses.
 pub fn harmonic_mean_m_s(mission: &Mission, depth_m: f64) -> Option<f64> {
     let w = &mission.water;
-    if w.model == WaterModel::Constant || w.depth_m.len() < 2 || depth_m.is_nan() || depth_m <= 0.0 {
+    if w.model == WaterModel::Constant || w.depth_m.len() < 2 || depth_m.is_nan() || depth_m <= 0.0
+    {
         return None;
     }
     let n = (depth_m / STEP_M).ceil().clamp(1.0, 2000.0) as usize;
