@@ -425,15 +425,17 @@ impl Estimator {
             en: fix.east_m.zip(fix.north_m),
         });
         if self.kept.len() > MAX_STORED {
+            // The first rising fix's time, taken before the thinning moves the indices.
+            let first_rising = self
+                .liftoff
+                .map(|(first, t0)| (self.kept_time(first, t0), t0));
             let mut i = 0;
             self.kept.retain(|_| {
                 i += 1;
                 i % 2 == 1
             });
-            if let Some((first, t0)) = self.liftoff {
-                let idx = self
-                    .kept
-                    .partition_point(|p| p.t_s < self.kept_time(first, t0));
+            if let Some((t_first, t0)) = first_rising {
+                let idx = self.kept.partition_point(|p| p.t_s < t_first);
                 self.liftoff = Some((idx, t0));
             }
         }
