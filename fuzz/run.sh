@@ -1,15 +1,60 @@
 #!/usr/bin/env bash
-# Runs one cargo-fuzz target for a while, its corpus seeded from the files the project ships.
-#   fuzz/run.sh TARGET SECONDS [extra libFuzzer flags]
-# Works on a stable toolchain: RUSTC_BOOTSTRAP=1 lets cargo-fuzz pass its -Z flags, and
-# `--sanitizer none` needs no sanitizer runtime (a panic is still a crash).
+# The fuzz targets, built and run without cargo-fuzz (plain cargo on a stable toolchain):
+#   fuzz/run.sh list                          the targets (the [[bin]] names in fuzz/Cargo.toml)
+#   fuzz/run.sh build                         build every target in one `cargo build`
+#   fuzz/run.sh TARGET SECONDS [libFuzzer flags]
+#                                             build, then fuzz TARGET for SECONDS, its corpus
+#                                             seeded from the files the project ships
+# The build is what `cargo fuzz build --sanitizer none` does: a release build for the host
+# triple (so the flags below reach neither build scripts nor proc macros) with libFuzzer's
+# coverage instrumentation, `cfg(fuzzing)`, debug assertions and overflow checks. No sanitizer
+# runtime is needed; a panic is still a crash. A crashing input is written to
+# fuzz/artifacts/TARGET/ and the run exits non-zero.
+# (`cargo fuzz run --sanitizer none TARGET` works too, with RUSTC_BOOTSTRAP=1 on stable.)
 set -euo pipefail
+usage="usage: fuzz/run.sh list | build | TARGET SECONDS [libFuzzer flags]"
+cd "$(dirname "$0")"
+
+targets() { # the [[bin]] names of fuzz/Cargo.toml, one a line
+  awk '/^\[\[bin\]\]/ { bin = 1; next }
+       /^\[/ { bin = 0 }
+       bin && $1 == "name" { gsub(/"/, "", $3); print $3 }' Cargo.toml
+}
+
+triple=$(rustc -vV | sed -n 's/^host: //p')
+build() {
+  local flags=(
+    --cfg fuzzing
+    -Cpasses=sancov-module
+    -Cllvm-args=-sanitizer-coverage-level=4
+    -Cllvm-args=-sanitizer-coverage-inline-8bit-counters
+    -Cllvm-args=-sanitizer-coverage-pc-table
+    -Cllvm-args=-sanitizer-coverage-trace-compares
+    -Cllvm-args=-sanitizer-coverage-stack-depth
+    -Cllvm-args=-simplifycfg-branch-fold-threshold=0
+    -Clink-dead-code
+    -Cdebug-assertions
+    -Coverflow-checks
+  )
+  RUSTFLAGS="${flags[*]} ${RUSTFLAGS:-}" cargo build --release --target "$triple" --bins
+}
+
+case ${1:-} in
+  list) targets; exit 0 ;;
+  build) build; exit 0 ;;
+  "" | -*) echo "$usage" >&2; exit 2 ;;
+esac
+[ $# -ge 2 ] || { echo "$usage" >&2; exit 2; }
 target=$1
 seconds=$2
 shift 2
-cd "$(dirname "$0")"
+if ! targets | grep -qx -- "$target"; then
+  echo "run.sh: no fuzz target $target (targets: $(targets | tr '\n' ' '))" >&2
+  exit 2
+fi
+build
 corpus=corpus/$target
-mkdir -p "$corpus"
+mkdir -p "$corpus" "artifacts/$target"
 seed() { # copy shipped files matching the globs into the corpus (names by content hash)
   for f in "$@"; do
     [ -f "$f" ] || continue
@@ -28,6 +73,5 @@ case $target in
 esac
 # Inputs that once crashed a target stay in its corpus.
 seed regressions/"$target"/*
-export RUSTC_BOOTSTRAP=1
-exec cargo fuzz run --sanitizer none "$target" "$corpus" -- \
-  -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 "$@"
+exec "target/$triple/release/$target" -artifact_prefix="artifacts/$target/" \
+  -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 "$@" "$corpus"
