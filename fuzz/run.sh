@@ -10,6 +10,8 @@
 # coverage instrumentation, `cfg(fuzzing)`, debug assertions and overflow checks. No sanitizer
 # runtime is needed; a panic is still a crash. A crashing input is written to
 # fuzz/artifacts/TARGET/ and the run exits non-zero.
+# cargo-fuzz also builds with one codegen unit (faster fuzzing, a slower build); for a long run:
+#   CARGO_PROFILE_RELEASE_CODEGEN_UNITS=1 fuzz/run.sh TARGET SECONDS
 # (`cargo fuzz run --sanitizer none TARGET` works too, with RUSTC_BOOTSTRAP=1 on stable.)
 set -euo pipefail
 usage="usage: fuzz/run.sh list | build | TARGET SECONDS [libFuzzer flags]"
