@@ -40,10 +40,8 @@ struct CheckReport<'a> {
 /// Runs `check`: exit 0 when every check passes, 1 when any fails.
 pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
     let r = args.design.resolve()?;
+    // The log-miss line is the first of the warnings (all on standard error, and in JSON).
     let miss = super::calibrate::log_miss(&r);
-    if let Some(m) = &miss {
-        super::calibrate::warn_miss(m);
-    }
     let a = physics::assess(&physics::Model::new(&r.mission), &r.design, r.depth_m);
     a.sane().map_err(CliError::Usage)?;
     let calibrated = miss
@@ -56,7 +54,11 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
         warnings.push(d.warning());
     }
     let deck = crate::deck::design_deck(&r.mission, &r.design, r.depth_m);
+    if let Some(why) = deck.as_ref().and_then(|d| d.not_buildable.as_ref()) {
+        warnings.push(why.to_string());
+    }
     let feasible = a.feasible() && deck.as_ref().is_none_or(crate::deck::DesignDeck::feasible);
+    crate::messages::warnings(&warnings);
     let text = match args.format {
         Format::Text => {
             let mut s = format!(
@@ -83,10 +85,6 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
                     s.push_str(&l);
                     s.push('\n');
                 }
-            }
-            // The log-miss warning is on standard error already.
-            for w in warnings.iter().skip(usize::from(miss.is_some())) {
-                s.push_str(&format!("warning: {w}\n"));
             }
             s
         }

@@ -8,7 +8,7 @@ use clap::Args;
 use serde::Serialize;
 
 use super::args::Format;
-use super::{CliError, EXIT_OK, print};
+use super::{CliError, EXIT_OK};
 use crate::ctd::cnv::{self, Cast};
 use crate::ctd::profile::{self, Level, Options, Profile};
 
@@ -30,6 +30,9 @@ pub struct CtdArgs {
     /// Write a mission that uses this cast (`[water] model = "cast"`) to this file.
     #[arg(long, value_name = "OUT.toml")]
     pub write: Option<PathBuf>,
+    /// Replace an output file even if it is read-only.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// A cast read and processed, with the name to show.
@@ -46,7 +49,7 @@ pub struct Read {
 /// Reads and processes a cast file; errors name the file and line.
 pub fn read(path: &Path, options: &Options) -> Result<Read, String> {
     let shown = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| format!("{shown}: cannot read: {e}"))?;
+    let bytes = crate::fsutil::read_limited(path).map_err(|e| format!("{shown}: {e}"))?;
     analyse(&shown, &bytes, options)
 }
 
@@ -264,10 +267,15 @@ pub fn run(a: &CtdArgs) -> Result<ExitCode, CliError> {
         bin_m: a.bin_m,
         latitude_deg: None,
     };
+    if let Some(out) = &a.write {
+        super::output::check_out("--write", out, a.force)?;
+    }
     let r = read(&a.file, &options).map_err(CliError::Usage)?;
     if let Some(out) = &a.write {
         write_mission(a, &r, out)?;
     }
+    // With `--write -` the mission is the standard output: the summary goes to standard error.
+    let to_stderr = a.write.as_deref().is_some_and(crate::fsutil::is_stdout);
     let shown = match a.format {
         Format::Text => text(&r),
         Format::Json => {
@@ -277,7 +285,7 @@ pub fn run(a: &CtdArgs) -> Result<ExitCode, CliError> {
         }
         Format::Csv => csv(&r).map_err(CliError::Usage)?,
     };
-    print(&shown);
+    super::output::summary(&shown, to_stderr);
     Ok(ExitCode::from(EXIT_OK))
 }
 
@@ -368,11 +376,13 @@ fn write_mission(a: &CtdArgs, r: &Read, out: &Path) -> Result<(), CliError> {
         .map(|c| c.as_os_str().to_string_lossy().into_owned())
         .collect::<Vec<_>>()
         .join("/");
-    let text = cast_mission_text(&source.text, &source.display_name(), &rel, r)
-        .map_err(CliError::Usage)?;
+    // The base mission's dive logs follow the copy; the cast's path is made relative to `out`.
+    let base = super::output::mission_for(&source.text, &source, out);
+    let text =
+        cast_mission_text(&base, &source.display_name(), &rel, r).map_err(CliError::Usage)?;
     let shown = out.display().to_string();
-    let cast_bytes = std::fs::read(&a.file)
-        .map_err(|e| CliError::Usage(format!("{}: cannot read: {e}", a.file.display())))?;
+    let cast_bytes = crate::fsutil::read_limited(&a.file)
+        .map_err(|e| CliError::Usage(format!("{}: {e}", a.file.display())))?;
     crate::load::parse_with(&text, &shown, &|_| Ok(cast_bytes.clone()))?;
-    crate::fsutil::write_atomic(out, text.as_bytes()).map_err(CliError::Output)
+    super::output::write_out("--write", out, text.as_bytes(), a.force).map(|_| ())
 }

@@ -130,10 +130,8 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode, CliError> {
             crate::physics::descent::MAX_SAMPLES
         )));
     }
+    // The log-miss line is the first of the warnings (all on standard error, and in JSON).
     let miss = super::calibrate::log_miss(&resolved);
-    if let Some(m) = &miss {
-        super::calibrate::warn_miss(m);
-    }
     let (mut report, descent) = output::build_with(
         &resolved,
         args.reference,
@@ -179,16 +177,16 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode, CliError> {
         let csv = trace_csv(&descent).map_err(|e| CliError::Output(e.to_string()))?;
         to_stderr = output::write_out("--trace", path, csv.as_bytes(), args.force)?;
     }
+    report.warnings.splice(0..0, miss.iter().map(|m| m.line()));
     let text = match args.format {
         Format::Text => output::text(&report),
         Format::Json => {
-            // The log-miss warning is on standard error; JSON readers get it here too.
-            report.warnings.splice(0..0, miss.iter().map(|m| m.line()));
             serde_json::to_string_pretty(&report).map_err(|e| CliError::Output(e.to_string()))?
                 + "\n"
         }
         Format::Csv => output::csv(&report).map_err(|e| CliError::Output(e.to_string()))?,
     };
     output::summary(&text, to_stderr);
+    crate::messages::warnings(&report.warnings);
     Ok(ExitCode::from(EXIT_OK))
 }

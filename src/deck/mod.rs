@@ -203,9 +203,6 @@ pub fn text_block(d: &DesignDeck) -> Vec<String> {
         out.push("Loading list".to_string());
         out.extend(loading_lines(lines));
     }
-    if let Some(why) = &d.not_buildable {
-        out.push(format!("warning: {why}"));
-    }
     out
 }
 
@@ -236,7 +233,7 @@ pub fn sheet_check_rows(d: &DesignDeck) -> Vec<[String; 6]> {
                 format!("{:.dec$} {unit}", c.value),
                 format!("{rel} {:.dec$} {unit}", c.limit),
                 format!("{:+.dec$} {unit}", c.margin),
-                "—".to_string(),
+                crate::format::MISSING.to_string(),
             ]
         })
         .collect()

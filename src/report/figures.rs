@@ -4,12 +4,7 @@ use super::Sheet;
 use crate::montecarlo::Percentiles;
 use crate::physics::CheckKind;
 
-pub(super) fn num(value: Option<f64>, decimals: usize, unit: &str) -> String {
-    match value {
-        Some(v) => format!("{v:.decimals$} {unit}"),
-        None => "—".to_string(),
-    }
-}
+pub(super) use crate::format::with_unit as num;
 
 fn band(p: Option<Percentiles>, decimals: usize) -> [String; 3] {
     match p {
@@ -18,7 +13,11 @@ fn band(p: Option<Percentiles>, decimals: usize) -> [String; 3] {
             format!("{:.decimals$}", q.p50),
             format!("{:.decimals$}", q.p95),
         ],
-        None => ["—".into(), "—".into(), "—".into()],
+        None => [
+            crate::format::MISSING.into(),
+            crate::format::MISSING.into(),
+            crate::format::MISSING.into(),
+        ],
     }
 }
 
