@@ -3,6 +3,11 @@
 //! `read_and_bin_70000_scans`: parse a generated 70 000-scan Sea-Bird cast (11 fixed-width
 //! columns, conductivity only, so Practical Salinity is computed per scan by `SP_from_C`), keep
 //! the downcast, despike, bin at 2 m and compute TEOS-10 per bin; target < 50 ms.
+//! `parse_71325_scans_31_columns` and `read_and_bin_71325_scans_31_columns`: the same on a
+//! 24 MB cast of 31 columns (20 of them voltages the profile never reads), the size of a long
+//! SBE 9 cast with every channel exported; only the used columns are parsed, target < 50 ms
+//! for the whole `lander ctd` process. `LANDER_WRITE_CAST=FILE` writes that cast to FILE (to
+//! time `target/release/lander ctd FILE`).
 //! `keystroke_cast_mission_120x40`: one design change and one 120×40 frame of the planner on a
 //! mission whose water column is the North Pacific fixture cast (held below 196 m); target
 //! < 2 ms. `keystroke_cast_seawater_mission_120x40`: the same on the sea-water mission with its
@@ -22,9 +27,10 @@ use lander::tui::view;
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 
-/// A 24 Hz downcast to ~5000 dbar and part of the up-cast, `n` scans, deterministic.
-fn generated_cast(n: usize) -> Vec<u8> {
-    let names = [
+/// A 24 Hz downcast to ~5000 dbar and part of the up-cast, `n` scans, deterministic, with
+/// `voltages` more columns of unused channels before the flag.
+fn generated_cast(n: usize, voltages: usize) -> Vec<u8> {
+    let mut names: Vec<String> = [
         "scan: Scan Count",
         "timeS: Time, Elapsed [seconds]",
         "prDM: Pressure, Digiquartz [db]",
@@ -35,8 +41,12 @@ fn generated_cast(n: usize) -> Vec<u8> {
         "sbeox0V: Oxygen raw, SBE 43 [V]",
         "latitude: Latitude [deg]",
         "longitude: Longitude [deg]",
-        "flag: flag",
-    ];
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    names.extend((0..voltages).map(|k| format!("v{k}: Voltage {k}")));
+    names.push("flag: flag".into());
     let mut s = String::from(
         "* Sea-Bird SBE 9 Data File:\r\n* NMEA Latitude = 16 57.60 N\r\n* NMEA Longitude = 134 50.40 E\r\n",
     );
@@ -63,7 +73,7 @@ fn generated_cast(n: usize) -> Vec<u8> {
         let c = gsw::practical_salinity::c_from_sp(sp, t, p).unwrap_or(40.0) / 10.0 + 5e-4 * noise;
         let _ = write!(
             s,
-            "{:11}{:11.3}{:11.3}{:11.4}{:11.4}{:11.6}{:11.6}{:11.4}{:11.5}{:11.5}{:11.3e}\r\n",
+            "{:11}{:11.3}{:11.3}{:11.4}{:11.4}{:11.6}{:11.6}{:11.4}{:11.5}{:11.5}",
             i + 1,
             i as f64 / 24.0,
             p,
@@ -74,14 +84,30 @@ fn generated_cast(n: usize) -> Vec<u8> {
             2.5,
             16.96,
             134.84,
-            0.0
         );
+        for k in 0..voltages {
+            let _ = write!(s, "{:11.4}", 0.1 * k as f64 + 0.01 * noise);
+        }
+        let _ = write!(s, "{:11.3e}\r\n", 0.0);
     }
     s.into_bytes()
 }
 
 fn bench(c: &mut Criterion) {
-    let bytes = generated_cast(70_000);
+    let wide = generated_cast(71_325, 20);
+    if let Some(path) = std::env::var_os("LANDER_WRITE_CAST") {
+        std::fs::write(path, &wide).expect("write the generated cast");
+    }
+    c.bench_function("parse_71325_scans_31_columns", |b| {
+        b.iter(|| cnv::parse(black_box(&wide)).expect("parses"));
+    });
+    c.bench_function("read_and_bin_71325_scans_31_columns", |b| {
+        b.iter(|| {
+            let cast = cnv::parse(black_box(&wide)).expect("parses");
+            profile::process(&cast, &profile::Options::default()).expect("profile")
+        });
+    });
+    let bytes = generated_cast(70_000, 0);
     let check = profile::process(
         &cnv::parse(&bytes).expect("generated cast parses"),
         &profile::Options::default(),

@@ -49,7 +49,29 @@ fn gulf_of_mexico_crlf_conductivity_fixed_width_and_upcast() {
     assert!(cast.scans.iter().any(|s| s.temperature_c < -90.0));
 
     let p = profile::process(&cast, &Options::default()).expect("profile");
-    assert!(p.out_of_range >= 1, "the -90 °C scans are out of range");
+    // The rows whose values touch are surface scans read in fixed width: about −1 dbar, the
+    // sensors reading air (−90 °C). They count above the surface, none out of range.
+    let text = fixture("gulf-of-mexico-small.cnv");
+    let touching: Vec<u32> = text
+        .split(|&b| b == b'\n')
+        .enumerate()
+        .skip(cast.end_line)
+        .filter(|(_, l)| {
+            l.windows(3)
+                .any(|w| w[0].is_ascii_digit() && w[1] == b'-' && w[2].is_ascii_digit())
+        })
+        .map(|(i, _)| u32::try_from(i + 1).expect("line"))
+        .collect();
+    assert_eq!(touching.len(), 7, "{touching:?}");
+    for line in &touching {
+        let sc = cast.scans.iter().find(|s| s.line == *line).expect("scan");
+        assert!(
+            (-1.1..-0.6).contains(&sc.pressure_dbar) && sc.temperature_c < -30.0,
+            "{sc:?}"
+        );
+    }
+    assert_eq!(p.out_of_range, 0, "surface scans are above the surface");
+    assert!(p.above_surface >= touching.len());
     assert!(p.upcast > 10, "the up-cast is dropped: {}", p.upcast);
     assert!(p.above_surface > 10, "deck scans: {}", p.above_surface);
     assert!(
@@ -281,4 +303,44 @@ fn refuses_one_scan_and_pressures_that_never_increase() {
     let e = profile::process(&cast, &Options::default()).expect_err("an up-cast only");
     assert!(e.message.contains("never increase"), "{e}");
     assert!(e.line > 0);
+}
+
+#[test]
+fn a_pressure_label_that_contradicts_the_name_is_taken_with_a_warning() {
+    // Sea-Bird's `prDE` is psi, but a label `[db]` (python-ctd's press-pass-prDE.cnv: read as
+    // psi, its 14.975 dbar would be 10.3) says the numbers are dbar: take the label, warn.
+    let psi = fixture("variant-psi-t190C-c1mScm.cnv");
+    let as_psi = cnv::parse(&psi).expect("parses");
+    assert!(as_psi.warnings.is_empty(), "{:?}", as_psi.warnings);
+    let db = edit(
+        &psi,
+        "= prDE: Pressure, Digiquartz [psi]",
+        "= prDE: Pressure, Strain Gauge [db]",
+    );
+    let as_db = cnv::parse(&db).expect("parses");
+    assert_eq!(as_db.warnings.len(), 1, "{:?}", as_db.warnings);
+    let w = &as_db.warnings[0];
+    assert!(
+        w.contains("prDE") && w.contains("psi") && w.contains("[db]"),
+        "{w}"
+    );
+    for (a, b) in as_db.scans.iter().zip(&as_psi.scans) {
+        let raw = b.pressure_dbar / 0.689_475_7;
+        assert!(
+            (a.pressure_dbar - raw).abs() <= 1e-9 * raw.abs().max(1.0),
+            "{a:?}"
+        );
+    }
+    // The python-ctd value itself.
+    let row = "     14.975    21.5897     6.0707  0.000e+00";
+    let text = String::from_utf8(db.clone()).expect("ascii");
+    let (head, _) = text.split_once("*END*").expect("end");
+    let small = format!("{head}*END*\n{row}\n{}\n", row.replace("14.975", "15.975"))
+        .replace("# nvalues", "# nvalues_was");
+    let cast = cnv::parse(small.as_bytes()).expect("two scans");
+    assert!(
+        (cast.scans[0].pressure_dbar - 14.975).abs() < 1e-12,
+        "{:?}",
+        cast.scans[0]
+    );
 }

@@ -265,6 +265,9 @@ pub fn run(a: &CtdArgs) -> Result<ExitCode, CliError> {
         latitude_deg: None,
     };
     let r = read(&a.file, &options).map_err(CliError::Usage)?;
+    for w in &r.cast.warnings {
+        eprintln!("lander: warning: {}: {w}", r.name);
+    }
     if let Some(out) = &a.write {
         write_mission(a, &r, out)?;
     }

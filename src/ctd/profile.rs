@@ -3,7 +3,9 @@
 //! Steps, each counted so an operator sees what was thrown away:
 //! 1. drop scans whose `flag` is non-zero (`flagged`), whose pressure, temperature or salinity
 //!    is missing (`bad_flag`, `missing`) or outside the ocean's range (`out_of_range`:
-//!    TEOS-10's −2.5–40 °C, 0–42 salinity, pressure ≤ 11 000 dbar);
+//!    TEOS-10's −2.5–40 °C, 0–42 salinity, pressure ≤ 11 000 dbar); a scan above the surface
+//!    (−100–0 dbar) is not judged by its temperature and salinity here (on deck the sensors
+//!    read air) but counted in step 3;
 //! 2. keep the downcast: from the first scan to the deepest one (`upcast` counts the rest);
 //! 3. drop scans above the surface (`above_surface`: negative sea pressure — the CTD on deck);
 //! 4. remove spikes (`despiked`): a scan whose temperature or salinity differs from the running
@@ -17,7 +19,7 @@
 
 use serde::Serialize;
 
-use super::cnv::{Cast, DEFAULT_LATITUDE_DEG};
+use super::cnv::{Cast, DEFAULT_LATITUDE_DEG, Scan};
 use super::teos10;
 
 /// Default bin spacing, m.
@@ -194,6 +196,95 @@ fn level(
     })
 }
 
+/// Step 1: the scans that may be used, and the count of each reason the others are not.
+struct Sorted {
+    /// Indices of the usable scans, in order.
+    valid: Vec<usize>,
+    flagged: usize,
+    missing: usize,
+    out_of_range: usize,
+}
+
+/// Step 1 of the processing. A scan above the surface (a finite sea pressure between −100
+/// and 0 dbar) is kept here whatever its temperature and salinity read (a CTD on deck reads
+/// air, −90 °C spikes and all); step 3 counts it above the surface.
+fn sort(scans: &[Scan]) -> Sorted {
+    let (mut flagged, mut missing, mut out_of_range) = (0, 0, 0);
+    let mut valid: Vec<usize> = Vec::with_capacity(scans.len());
+    for (i, s) in scans.iter().enumerate() {
+        let p = s.pressure_dbar;
+        if s.flagged {
+            flagged += 1;
+        } else if p.is_finite() && (-100.0..0.0).contains(&p) {
+            valid.push(i);
+        } else if !(p.is_finite()
+            && s.temperature_c.is_finite()
+            && s.practical_salinity.is_finite())
+        {
+            missing += 1;
+        } else if p > MAX_PRESSURE_DBAR
+            || p < -100.0
+            || s.temperature_c < teos10::T_RANGE_C.0
+            || s.temperature_c > teos10::T_RANGE_C.1
+            || s.practical_salinity < 0.0
+            || s.practical_salinity > teos10::SA_RANGE_G_KG.1
+        {
+            out_of_range += 1;
+        } else {
+            valid.push(i);
+        }
+    }
+    Sorted {
+        valid,
+        flagged,
+        missing,
+        out_of_range,
+    }
+}
+
+/// Step 5: per-bin sums of depth, pressure, temperature, salinity and count, and the deepest
+/// scan kept (pressure, depth, line).
+struct Binned {
+    sums: Vec<[f64; 5]>,
+    deepest: (f64, f64, usize),
+}
+
+/// Step 5 of the processing on the kept scans (`kept`, indices into `scans`).
+fn bin_sums(
+    scans: &[Scan],
+    kept: &[usize],
+    bin: f64,
+    latitude_deg: f64,
+) -> Result<Binned, ProfileError> {
+    let mut sums: Vec<[f64; 5]> = Vec::new();
+    let mut deepest = (f64::NEG_INFINITY, 0.0, 0usize);
+    for &i in kept {
+        let sc = &scans[i];
+        let z = -gsw::conversions::z_from_p(sc.pressure_dbar, latitude_deg, 0.0, 0.0);
+        if !(z.is_finite() && z >= -1.0) {
+            return Err(ProfileError {
+                line: sc.line as usize,
+                message: format!("no depth for {} dbar", sc.pressure_dbar),
+            });
+        }
+        let z = z.max(0.0);
+        let b = (z / bin).round() as usize;
+        if sums.len() <= b {
+            sums.resize(b + 1, [0.0; 5]);
+        }
+        let e = &mut sums[b];
+        e[0] += z;
+        e[1] += sc.pressure_dbar;
+        e[2] += sc.temperature_c;
+        e[3] += sc.practical_salinity;
+        e[4] += 1.0;
+        if sc.pressure_dbar > deepest.0 {
+            deepest = (sc.pressure_dbar, z, sc.line as usize);
+        }
+    }
+    Ok(Binned { sums, deepest })
+}
+
 /// Processes a parsed cast into a binned profile (see the module documentation).
 pub fn process(cast: &Cast, options: &Options) -> Result<Profile, ProfileError> {
     let err = |line: usize, message: String| ProfileError { line, message };
@@ -215,28 +306,12 @@ pub fn process(cast: &Cast, options: &Options) -> Result<Profile, ProfileError> 
         ));
     }
     let scans = &cast.scans;
-    let (mut flagged, mut missing, mut out_of_range) = (0, 0, 0);
-    let mut valid: Vec<usize> = Vec::with_capacity(scans.len());
-    for (i, s) in scans.iter().enumerate() {
-        if s.flagged {
-            flagged += 1;
-        } else if !(s.pressure_dbar.is_finite()
-            && s.temperature_c.is_finite()
-            && s.practical_salinity.is_finite())
-        {
-            missing += 1;
-        } else if s.pressure_dbar > MAX_PRESSURE_DBAR
-            || s.pressure_dbar < -100.0
-            || s.temperature_c < teos10::T_RANGE_C.0
-            || s.temperature_c > teos10::T_RANGE_C.1
-            || s.practical_salinity < 0.0
-            || s.practical_salinity > teos10::SA_RANGE_G_KG.1
-        {
-            out_of_range += 1;
-        } else {
-            valid.push(i);
-        }
-    }
+    let Sorted {
+        mut valid,
+        flagged,
+        missing,
+        out_of_range,
+    } = sort(scans);
     let Some(&first) = valid.first() else {
         return Err(err(
             0,
@@ -281,38 +356,17 @@ pub fn process(cast: &Cast, options: &Options) -> Result<Profile, ProfileError> 
     let despiked = spike.iter().filter(|&&b| b).count();
 
     let bin = options.bin_m;
-    // Sums per bin: depth, pressure, temperature, salinity, count.
-    let mut sums: Vec<[f64; 5]> = Vec::new();
-    let mut kept = 0;
-    let mut deepest_kept = (f64::NEG_INFINITY, 0.0, 0usize);
-    for (k, &i) in valid.iter().enumerate() {
-        if spike[k] {
-            continue;
-        }
-        let sc = &scans[i];
-        let z = -gsw::conversions::z_from_p(sc.pressure_dbar, latitude_deg, 0.0, 0.0);
-        if !(z.is_finite() && z >= -1.0) {
-            return Err(err(
-                sc.line as usize,
-                format!("no depth for {} dbar", sc.pressure_dbar),
-            ));
-        }
-        let z = z.max(0.0);
-        let b = (z / bin).round() as usize;
-        if sums.len() <= b {
-            sums.resize(b + 1, [0.0; 5]);
-        }
-        let e = &mut sums[b];
-        e[0] += z;
-        e[1] += sc.pressure_dbar;
-        e[2] += sc.temperature_c;
-        e[3] += sc.practical_salinity;
-        e[4] += 1.0;
-        kept += 1;
-        if sc.pressure_dbar > deepest_kept.0 {
-            deepest_kept = (sc.pressure_dbar, z, sc.line as usize);
-        }
-    }
+    let kept: Vec<usize> = valid
+        .iter()
+        .zip(&spike)
+        .filter(|(_, s)| !**s)
+        .map(|(&i, _)| i)
+        .collect();
+    let Binned {
+        sums,
+        deepest: deepest_kept,
+    } = bin_sums(scans, &kept, bin, latitude_deg)?;
+    let kept = kept.len();
     let mut bins = Vec::new();
     for e in sums.iter().filter(|e| e[4] > 0.0) {
         let n = e[4];
