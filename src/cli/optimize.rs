@@ -14,7 +14,7 @@ use super::{CliError, EXIT_CHECK_FAILED, EXIT_OK};
 use crate::mission::{self, Mission, validate};
 use crate::optimize::front::ExactFront;
 use crate::optimize::metrics::{self, Metrics};
-use crate::optimize::nsga2::{MAX_POPULATION, MIN_POPULATION, Progress, Settings};
+use crate::optimize::nsga2::{Progress, Settings};
 use crate::optimize::{
     self, OptimizeError, ParetoPoint, ParetoSet, decision, pareto_file, settings_of,
 };
@@ -297,20 +297,11 @@ pub fn run(args: &OptimizeArgs) -> Result<ExitCode, CliError> {
         mission.site.depth_m = d;
     }
     let mut settings: Settings = settings_of(&mission);
+    // Clap's value parsers already hold both within the mission's ranges.
     if let Some(p) = args.population {
-        if !(MIN_POPULATION..=MAX_POPULATION).contains(&p) {
-            return Err(CliError::Usage(format!(
-                "--population = {p}: must be from {MIN_POPULATION} to {MAX_POPULATION}"
-            )));
-        }
         settings.population = p;
     }
     if let Some(e) = args.evaluations {
-        if e == 0 {
-            return Err(CliError::Usage(
-                "--evaluations = 0: must be at least 1".to_string(),
-            ));
-        }
         settings.evaluations = e;
     }
     if let Some(s) = args.seed {

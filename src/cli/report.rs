@@ -60,14 +60,6 @@ pub fn run(args: &ReportArgs) -> Result<ExitCode, CliError> {
         crate::mission::dive::release_after("--release-after", h)
             .map_err(|e| CliError::Usage(e.to_string()))?;
     }
-    if let Some(n) = args.monte_carlo
-        && !(1..=montecarlo::MAX_SAMPLES).contains(&n)
-    {
-        return Err(CliError::Usage(format!(
-            "--monte-carlo = {n}: must be a whole number of samples from 1 to {}",
-            montecarlo::MAX_SAMPLES
-        )));
-    }
     // Refuse an impossible output path before any work.
     if let Some(path) = &args.out {
         super::output::check_out("--out", path, args.force)?;

@@ -106,14 +106,6 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode, CliError> {
         crate::mission::dive::release_after("--release-after", h)
             .map_err(|e| CliError::Usage(e.to_string()))?;
     }
-    if let Some(n) = args.monte_carlo
-        && !(1..=montecarlo::MAX_SAMPLES).contains(&n)
-    {
-        return Err(CliError::Usage(format!(
-            "--monte-carlo = {n}: must be a whole number of samples from 1 to {}",
-            montecarlo::MAX_SAMPLES
-        )));
-    }
     if let Some(path) = &args.trace {
         output::check_out("--trace", path, args.force)?;
     }
