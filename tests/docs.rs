@@ -661,13 +661,91 @@ fn comment_of(decor: &toml_edit::Decor) -> String {
         .join(" ")
 }
 
-/// What a key without a comment in any shipped mission means (the file's own header keys).
-fn top_level_note(table: &str, key: &str) -> &'static str {
-    match (table, key) {
+/// What a key without a comment in any shipped mission means: the file's own header keys, the
+/// record `lander calibrate --write` leaves (written without comments) and the deck's inventory.
+/// A key with neither a comment nor a note here fails the generator: every key is described.
+fn uncommented_note(table: &str, key: &str) -> Option<&'static str> {
+    Some(match (table, key) {
         ("", "schema") => "Version of the mission-file format.",
         ("", "name") => "The mission's name, shown in every output and on the pre-dive sheet.",
-        _ => "(See the table's description above.)",
-    }
+        ("calibration", "log") => {
+            "The dive log the calibration was fitted to (a path relative to the mission file; several dives: `site.dive_logs`)."
+        }
+        ("calibration", "fit") => {
+            "What was fitted: `drag-scale`, `drag-scale+added-mass`, `weight-trim` or `drag-scale+weight-trim`."
+        }
+        ("calibration", "base_mission") => {
+            "The mission the calibration started from, as named on the command line."
+        }
+        ("calibration", "base_fingerprint") => {
+            "Fingerprint of the base mission's model parameters: says which model the calibration corrects."
+        }
+        ("calibration", "command") => "The command that wrote this calibration, to redo it.",
+        ("calibration", "fixes") => "How many fixes of the log the fit used.",
+        ("calibration", "drag_scale_before") => "`drag.scale` before the fit.",
+        ("calibration", "added_mass_before_kg") => "`lander.added_mass_kg` before the fit.",
+        ("calibration", "rms_before_m") => {
+            "RMS depth residual of the base model against the log's fixes, before the fit."
+        }
+        ("calibration", "weight_trim_before_kg") => "`lander.weight_trim_kg` before the fit.",
+        ("calibration", "rms_after_m") => {
+            "RMS depth residual of the calibrated model against the log's fixes."
+        }
+        ("inventory", "spheres") => {
+            "Flotation spheres on board: designs with more are not buildable."
+        }
+        ("inventory.weight[]", "name") => {
+            "A kind of weight on board, named as the loading list names it (unique)."
+        }
+        ("inventory.weight[]", "mass_kg") => "Mass in air of one weight of this kind.",
+        ("inventory.weight[]", "count") => "How many weights of this kind are on board.",
+        ("inventory.plate[]", "name") => {
+            "A ballast plate on board, named as the loading list names it (unique)."
+        }
+        ("inventory.plate[]", "area_m2") => {
+            "The plate's area (the design's plate area is one of these)."
+        }
+        ("inventory.plate[]", "mass_kg") => {
+            "Mass in air of one plate of this kind (counts toward the ballast)."
+        }
+        ("inventory.plate[]", "count") => "How many plates of this kind are on board.",
+        _ => return None,
+    })
+}
+
+/// Keys the validator accepts that no shipped mission holds, each shown on a copy of a shipped
+/// mission with the key added: (base mission, table, the key's line with its comment).
+const UNSHIPPED: &[(&str, &str, &str)] = &[
+    (
+        "western-pacific-2021.toml",
+        "live",
+        "# Raise the `no-fix` alarm of `lander live` after this long without an accepted fix.\nno_fix_alarm_s = 60.0\n\
+         # Raise the `outside-radius` alarm when the predicted landing point lies farther than this\n\
+         # from the drop point (left out: no such alarm).\nlanding_radius_m = 2000.0\n",
+    ),
+    (
+        "western-pacific-2021-seawater.toml",
+        "buoyancy",
+        "# Density at which `lander.sphere_buoyancy_kg` holds (glass-sphere makers quote sea water,\n\
+         # e.g. 1025); left out: `reference_density_kg_m3`.\nsphere_reference_density_kg_m3 = 1025.0\n",
+    ),
+    (
+        "western-pacific-2021.toml",
+        "water",
+        "model = \"cast\"\n\
+         # With `model = \"cast\"`: the CTD cast that is the water column, a Sea-Bird .cnv file\n\
+         # relative to the mission file (`lander ctd CAST --write` writes such a mission).\n\
+         cast = \"casts/north-pacific.cnv\"\n",
+    ),
+];
+
+/// The mission parsed for a probe; a `model = "cast"` mission reads the North Pacific fixture
+/// cast whatever path it names.
+fn probe_parse(text: &str) -> Result<lander::mission::Mission, lander::mission::MissionError> {
+    lander::mission::load::parse_with(text, "probe.toml", &|_| {
+        std::fs::read(root().join("tests/data/ctd/north-pacific-small.cnv"))
+            .map_err(|e| e.to_string())
+    })
 }
 
 /// The unit a key's name declares (DESIGN.md §3: units in names), or `—`.
@@ -684,7 +762,6 @@ fn unit_of(key: &str) -> &'static str {
         ("_m3", "m³"),
         ("_kg", "kg"),
         ("_mm", "mm"),
-        ("_min", "min"),
         ("_deg", "degrees"),
         ("_rel", "relative (fraction of the value)"),
         ("_c", "°C"),
@@ -692,6 +769,12 @@ fn unit_of(key: &str) -> &'static str {
         ("_s", "s"),
         ("_m", "m"),
     ];
+    // `spheres_min`, `spheres_max`: bounds of what the rest of the name says (no key is in
+    // minutes: durations are in s or h).
+    let key = key
+        .strip_suffix("_min")
+        .or_else(|| key.strip_suffix("_max"))
+        .unwrap_or(key);
     SUFFIXES
         .iter()
         .find(|(s, _)| key.ends_with(s))
@@ -722,7 +805,7 @@ fn value_text(item: &toml_edit::Item) -> String {
 
 /// The first message about `key` when `text` is parsed, if the mission is refused.
 fn refusal(text: &str, key: &str) -> Option<Result<String, String>> {
-    match lander::mission::load::parse(text, "probe.toml") {
+    match probe_parse(text) {
         Ok(_) => None,
         Err(lander::mission::MissionError::Invalid {
             key: k, allowed, ..
@@ -804,16 +887,19 @@ fn allowed(doc: &toml_edit::DocumentMut, table: &str, key: &str, item: &toml_edi
     }
 }
 
-/// Whether the key may be left out, and what it is then (from the parsed mission as JSON).
+/// Whether the key may be left out, and what it is then (from the parsed mission as JSON). A
+/// key the mission's JSON leaves out when it is at its default (`weight_trim_kg` at 0) shows
+/// that default: the mission without the key is the mission with the key at its type's zero.
 fn default_of(doc: &toml_edit::DocumentMut, table: &str, key: &str) -> (bool, String) {
     let mut d = doc.clone();
     if let Some(t) = table_mut(&mut d, table) {
         t.remove(key);
     }
-    match lander::mission::load::parse(&d.to_string(), "probe.toml") {
+    let json = |m: &lander::mission::Mission| serde_json::to_value(m).ok();
+    match probe_parse(&d.to_string()) {
         Err(_) => (true, String::new()),
         Ok(m) => {
-            let mut v = serde_json::to_value(&m).ok();
+            let mut v = json(&m);
             for seg in table.split('.').filter(|s| !s.is_empty()) {
                 v = match seg.strip_suffix("[]") {
                     Some(name) => v.and_then(|v| v.get(name).and_then(|a| a.get(0)).cloned()),
@@ -821,8 +907,15 @@ fn default_of(doc: &toml_edit::DocumentMut, table: &str, key: &str) -> (bool, St
                 };
             }
             let shown = match v.as_ref().and_then(|v| v.get(key)) {
-                None | Some(serde_json::Value::Null) => "none".to_string(),
+                Some(serde_json::Value::Null) => "none".to_string(),
                 Some(v) => v.to_string(),
+                None => ["0.0", "0", "false", "\"\""]
+                    .into_iter()
+                    .find(|zero| {
+                        probe_parse(&with_value(&d, table, key, zero))
+                            .is_ok_and(|z| json(&z) == json(&m))
+                    })
+                    .map_or_else(|| "none".to_string(), str::to_string),
             };
             (false, shown)
         }
@@ -890,12 +983,42 @@ fn mission_reference() -> String {
     let mut table_order: Vec<String> = vec![String::new()];
     let mut table_notes: BTreeMap<String, String> = BTreeMap::new();
     let mut seen: BTreeSet<(String, String)> = BTreeSet::new();
-    for path in &missions {
-        let file = format!(
-            "missions/{}",
-            path.file_name().expect("name").to_string_lossy()
-        );
-        let text = std::fs::read_to_string(path).expect("mission readable");
+    let mut sources: Vec<(String, String)> = missions
+        .iter()
+        .map(|path| {
+            let file = format!(
+                "missions/{}",
+                path.file_name().expect("name").to_string_lossy()
+            );
+            (
+                file,
+                std::fs::read_to_string(path).expect("mission readable"),
+            )
+        })
+        .collect();
+    for (base, table, lines) in UNSHIPPED {
+        let text = std::fs::read_to_string(root().join("missions").join(base)).expect("base");
+        let mut doc: toml_edit::DocumentMut = text.parse().expect("TOML");
+        let add: toml_edit::DocumentMut = format!("[{table}]\n{lines}").parse().expect("TOML");
+        let added = add[table].as_table().expect("table").clone();
+        match doc.get_mut(table).and_then(toml_edit::Item::as_table_mut) {
+            Some(t) => {
+                for (k, item) in added.iter() {
+                    t.insert(k, item.clone());
+                    if let (Some(mut key), Some(from)) = (t.key_mut(k), added.key(k)) {
+                        *key.leaf_decor_mut() = from.leaf_decor().clone();
+                    }
+                }
+            }
+            None => doc[table] = toml_edit::Item::Table(added),
+        }
+        sources.push((
+            format!("no shipped mission; shown on a copy of missions/{base}"),
+            doc.to_string(),
+        ));
+    }
+    for (file, text) in &sources {
+        let file = file.clone();
         let doc: toml_edit::DocumentMut = text.parse().expect("shipped mission is TOML");
         let mut visit = |table: &str, items: Vec<(String, toml_edit::Item, String)>| {
             if !table_order.iter().any(|t| t == table) {
@@ -919,10 +1042,18 @@ fn mission_reference() -> String {
                     };
                     format!("(Described together with `{dotted}`.) {said}")
                 } else {
-                    top_level_note(table, &key).to_string()
+                    let known = seen.contains(&(table.to_string(), key.clone()));
+                    match uncommented_note(table, &key) {
+                        Some(note) => note.to_string(),
+                        None if known => String::new(),
+                        None => panic!(
+                            "{file}: `{table}.{key}` has no comment and no note in tests/docs.rs"
+                        ),
+                    }
                 };
                 if !seen.insert((table.to_string(), key.clone())) {
                     if let Some(k) = keys.values_mut().find(|k| k.table == table && k.key == key)
+                        && file.starts_with("missions/")
                         && !k.shipped_in.contains(&file)
                     {
                         k.shipped_in.push_str(", ");

@@ -327,3 +327,39 @@ fn model_fingerprint_changes_with_the_model_not_the_design() {
     assert_ne!(m.model_fingerprint(), other_model.model_fingerprint());
     assert_eq!(m.model_fingerprint().len(), 16);
 }
+
+/// Appendix B's terminal velocity `sqrt(F_net / D_q)` leaves out the linear drag; `lander`
+/// solves `D_q·v² + D_l·v = F_net` (the speed at which the simulated descent stops
+/// accelerating). Over Table 5's twelve designs the two differ by the figures the model chapter
+/// quotes (`cargo test --test paper appendix_b -- --nocapture` prints them).
+#[test]
+fn appendix_b_velocity_differs_from_the_linear_drag_root_by_the_documented_amount() {
+    let m = default();
+    let model = lander::physics::Model::new(&m);
+    let mut diffs = Vec::new();
+    for (design, _, _) in table5() {
+        let s = physics::steady(&model, &design, m.site.depth_m);
+        let v = s.terminal_velocity_m_s.expect("sinks");
+        let v_b = (s.net_force_n / s.drag.quadratic_n_s2_m2).sqrt();
+        let t = physics::descent::descent_time_h(m.site.depth_m, v);
+        let t_b = physics::descent::descent_time_h(m.site.depth_m, v_b);
+        diffs.push(((v - v_b) / v_b, (t - t_b) / t_b, design));
+    }
+    let (lo, hi) = diffs
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), d| {
+            (a.min(d.0.abs()), b.max(d.0.abs()))
+        });
+    let sign = diffs.iter().map(|d| d.0.signum()).sum::<f64>();
+    let t_hi = diffs.iter().map(|d| d.1.abs()).fold(0.0, f64::max);
+    println!(
+        "v (linear drag included) vs sqrt(F/D_q): {:.2}–{:.2} % ({}), T by at most {:.2} %",
+        100.0 * lo,
+        100.0 * hi,
+        if sign > 0.0 { "faster" } else { "slower" },
+        100.0 * t_hi
+    );
+    // docs/src/model.md: 0.06–0.26 % slower, the descent time as much longer.
+    assert!(diffs.iter().all(|d| d.0 < 0.0), "the linear drag slows");
+    assert!(hi < 0.003 && lo > 0.0005, "{lo} {hi}");
+}
