@@ -20,7 +20,8 @@
 //! trim shifts every dive's weight by the same kilograms while the drag scale stretches them
 //! in proportion (DESIGN.md §2, error 2).
 
-use nalgebra::{DMatrix, DVector};
+mod judge;
+mod solve;
 
 use super::compare::{self, Comparison};
 use crate::divelog::DiveLog;
@@ -370,52 +371,6 @@ pub fn round_significant(x: f64, digits: i32) -> f64 {
     (x * factor).round() / factor
 }
 
-/// The value of parameter `p` at fit coordinate `x` from start `p0`.
-fn value_of(p: Parameter, p0: f64, x: f64) -> f64 {
-    if p.multiplicative() {
-        p0 * x.exp()
-    } else {
-        p0 + x
-    }
-}
-
-/// The mission with the fitted parameters at coordinates `x` (starts `p0`).
-fn with_parameters(base: &Mission, fit: FitKind, p0: &[f64], x: &DVector<f64>) -> Mission {
-    let mut m = base.clone();
-    for (i, p) in fit.fitted().iter().enumerate() {
-        p.set(&mut m, value_of(*p, p0[i], x[i]));
-    }
-    m
-}
-
-/// Residuals model − log at the fixes of every dive, m; `None` when the parameters are not
-/// physical.
-fn residuals(
-    base: &Mission,
-    base_model: &Model,
-    dives: &[Dive<'_>],
-    fit: FitKind,
-    p0: &[f64],
-    x: &DVector<f64>,
-) -> Option<DVector<f64>> {
-    if x.iter().any(|v| !v.is_finite()) {
-        return None;
-    }
-    let m = with_parameters(base, fit, p0, x);
-    // A trial outside the mission's allowed ranges (e.g. drag.scale >= 100) is not physical.
-    crate::mission::validate::mission(&m).ok()?;
-    let trial = base_model.with_mission(&m);
-    let mut out = Vec::with_capacity(dives.iter().map(|d| d.log.points.len()).sum());
-    for d in dives {
-        let model = compare::model_depths_in(&trial, &d.design, d.depth_m, d.log);
-        out.extend(model.iter().zip(&d.log.points).map(|(z, p)| z - p.depth_m));
-    }
-    if out.iter().any(|v| !v.is_finite()) {
-        return None;
-    }
-    Some(DVector::from_vec(out))
-}
-
 /// Iteration settings of a calibration.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct FitOptions {
@@ -484,6 +439,11 @@ fn distinct_net_weights(model: &Model, dives: &[Dive<'_>]) -> Vec<f64> {
 
 /// Fits `fit` so that the model follows every dive in `dives` at once (each with its own design
 /// and depth). Pure; a few dozen simulations per dive.
+///
+/// The steps: each dive compared before the fit, the fit refused when the dives cannot
+/// determine it (too few fixes, one net weight for drag against trim), the starting values,
+/// Levenberg–Marquardt ([`solve`]), the checks of what it found ([`judge`]), then every dive
+/// compared again with the calibrated mission.
 pub fn calibrate_dives(
     mission: &Mission,
     dives: &[Dive<'_>],
@@ -518,265 +478,44 @@ pub fn calibrate_dives(
         }
         .into());
     }
-    let ill = |reason: String| FitError::IllConditioned {
-        log: names.clone(),
-        fit: fit.name(),
-        reason,
-    };
-    let two_weights_hint = |weights: &[f64]| {
-        format!(
-            "{} at {}; a dive at another net weight (e.g. the same lander with 50 kg more or less \
-             ballast) would separate them: give it with another --log",
-            if weights.len() == 1 {
-                "every dive is at one net weight".to_string()
-            } else {
-                "the dives' net weights differ too little to tell them apart".to_string()
-            },
-            weights
-                .iter()
-                .map(|w| format!("{w:.1} kg"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        )
-    };
+    let why = Why { names: &names, fit };
     let base_model = Model::new(mission);
     let weights = distinct_net_weights(&base_model, dives);
     if fit == FitKind::DragWeightTrim && weights.len() < 2 {
         // One net weight shows only W/D_q at steady speed: refuse before fitting, and say why.
         // (Through a water column W changes a little with depth, which the correlation test
-        // below judges when the dives do differ.)
-        let probe = correlation_probe(mission, &base_model, dives, fit);
-        return Err(ill(format!(
-            "the drag scale and the weight trim cannot be told apart{}: {}",
-            probe.map_or_else(String::new, |r| format!(" (correlation {r:+.4})")),
-            two_weights_hint(&weights)
-        ))
-        .into());
-    }
-    // Starting values: the drag scale matching the first dive's observed steady speed; the
-    // mission's trim and added mass (a zero added mass cannot be scaled relatively: start from
-    // the rigid mass).
-    let p0: Vec<f64> = fit
-        .fitted()
-        .iter()
-        .map(|p| match p {
-            Parameter::DragScale => befores[0]
-                .steady_match_drag_scale
-                .filter(|s| {
-                    let mut trial = mission.clone();
-                    trial.drag.scale = *s;
-                    fit == FitKind::Drag && crate::mission::validate::mission(&trial).is_ok()
-                })
-                .unwrap_or(mission.drag.scale),
-            Parameter::AddedMass => {
-                if mission.lander.added_mass_kg > 0.0 {
-                    mission.lander.added_mass_kg
-                } else {
-                    crate::physics::lander::rigid_body_mass_kg(mission, &first.design)
-                }
-            }
-            Parameter::WeightTrim => mission.lander.weight_trim_kg,
-        })
-        .collect();
-    let n_par = p0.len();
-    let res = |x: &DVector<f64>| residuals(mission, &base_model, dives, fit, &p0, x);
-    let not_converged = |iterations: usize, reason: String| FitError::NotConverged {
-        log: names.clone(),
-        fit: fit.name(),
-        iterations,
-        reason,
-    };
-    let steps = jacobian_steps(fit);
-    let mut x = DVector::from_element(n_par, 0.0);
-    let mut r =
-        res(&x).ok_or_else(|| not_converged(0, "the starting values are not physical".into()))?;
-    let mut cost = r.norm_squared();
-    let mut lambda = 1e-3;
-    let mut iterations = 0;
-    let mut jac = jacobian(&res, &x, &r, &steps).map(|j| j.0).ok_or_else(|| {
-        not_converged(
-            0,
-            "the model cannot be evaluated near the starting values".into(),
-        )
-    })?;
-    let mut converged = false;
-    while iterations < options.max_iterations {
-        iterations += 1;
-        let jtj = jac.transpose() * &jac;
-        let g = jac.transpose() * &r;
-        let mut damped = jtj.clone();
-        for i in 0..n_par {
-            damped[(i, i)] += lambda * jtj[(i, i)].max(1e-12);
-        }
-        let Some(step) = damped.lu().solve(&(-&g)) else {
-            lambda *= 10.0;
-            continue;
-        };
-        let trial = &x + &step;
-        match res(&trial) {
-            Some(rt) if rt.norm_squared() <= cost => {
-                let new_cost = rt.norm_squared();
-                let small_gain = cost - new_cost <= COST_TOLERANCE * cost.max(1e-300);
-                let small_step = step
-                    .iter()
-                    .zip(&steps)
-                    .all(|(s, h)| s.abs() <= STEP_TOLERANCE * h / JACOBIAN_STEP);
-                x = trial;
-                r = rt;
-                cost = new_cost;
-                lambda = (lambda / 3.0).max(1e-12);
-                if small_gain || small_step {
-                    converged = true;
-                    break;
-                }
-                jac = jacobian(&res, &x, &r, &steps).map(|j| j.0).ok_or_else(|| {
-                    not_converged(
-                        iterations,
-                        "the model cannot be evaluated near the fit".into(),
-                    )
-                })?;
-            }
-            _ => {
-                lambda *= 4.0;
-                if lambda > 1e12 {
-                    // No step in any direction lowers the cost: a (local) minimum.
-                    converged = true;
-                    break;
-                }
-            }
-        }
-    }
-    if !converged {
-        return Err(not_converged(
-            iterations,
-            format!(
-                "the cost was still falling; RMS {:.1} m",
-                (cost / fixes as f64).sqrt()
-            ),
-        )
-        .into());
-    }
-    let (jac, at_limit) = jacobian(&res, &x, &r, &steps).ok_or_else(|| {
-        not_converged(
-            iterations,
-            "the model cannot be evaluated at the fit".into(),
-        )
-    })?;
-    let params = fit.fitted();
-    let fitted_value = |k: usize| params[k].round(value_of(params[k], p0[k], x[k]));
-    if let Some(k) = at_limit.iter().position(|l| *l) {
-        return Err(ill(format!(
-            "the {} runs to the edge of its allowed range (fitted {}{}); the log does not look \
-             like a descent of this design (RMS {:.1} m there)",
-            params[k].name(),
-            fitted_value(k),
-            params[k].unit(),
-            (cost / fixes as f64).sqrt()
-        ))
-        .into());
-    }
-    let norms: Vec<f64> = jac.column_iter().map(|c| c.norm()).collect();
-    let largest = norms.iter().copied().fold(0.0_f64, f64::max);
-    if let Some(k) = norms
-        .iter()
-        .position(|n| largest == 0.0 || *n <= 1e-6 * largest)
-    {
-        return Err(ill(format!(
-            "the {} is not determined by this log: the depths at its fixes do not change with it \
-             near the fit (fitted {}{}){}",
-            params[k].name(),
-            fitted_value(k),
-            params[k].unit(),
-            params[k].hint()
-        ))
-        .into());
-    }
-    let jtj = jac.transpose() * &jac;
-    // Scaled to unit diagonal, the normal matrix's conditioning does not depend on the units
-    // (log-scale against kilograms); for two parameters it is (1 + |r|)/(1 − |r|).
-    let scale: Vec<f64> = (0..n_par).map(|i| jtj[(i, i)].sqrt()).collect();
-    let normalised = DMatrix::from_fn(n_par, n_par, |i, j| jtj[(i, j)] / (scale[i] * scale[j]));
-    let eig = normalised.symmetric_eigen();
-    let (emin, emax) = eig
-        .eigenvalues
-        .iter()
-        .fold((f64::INFINITY, 0.0_f64), |(lo, hi), e| {
-            (lo.min(*e), hi.max(*e))
-        });
-    let condition_number = if emin > 0.0 {
-        emax / emin
-    } else {
-        f64::INFINITY
-    };
-    if condition_number.is_nan() || condition_number > MAX_CONDITION {
-        return Err(ill(format!(
-            "condition number {condition_number:.3e} exceeds {MAX_CONDITION:.0e}: the log cannot tell the parameters apart"
-        ))
-        .into());
-    }
-    let dof = fixes.saturating_sub(n_par).max(1) as f64;
-    let sigma2 = cost / dof;
-    let inverse = jtj
-        .try_inverse()
-        .ok_or_else(|| ill("the normal matrix is singular".into()))?;
-    let correlation = (n_par == 2).then(|| {
-        let r = inverse[(0, 1)] / (inverse[(0, 0)] * inverse[(1, 1)]).sqrt();
-        r.clamp(-1.0, 1.0)
-    });
-    if let Some(rho) = correlation
-        && (rho.is_nan() || rho.abs() > MAX_CORRELATION)
-    {
-        let hint = if params.contains(&Parameter::WeightTrim) {
-            two_weights_hint(&weights)
-        } else {
-            Parameter::AddedMass
-                .hint()
-                .trim_start_matches("; ")
-                .to_string()
-        };
-        return Err(ill(format!(
-            "the {} and the {} are correlated {rho:+.4} (more than ±{MAX_CORRELATION}): the logs \
-             determine only a combination of them; {hint}",
-            params[0].name(),
-            params[1].name(),
-        ))
-        .into());
-    }
-    let mut std_errors = Vec::with_capacity(n_par);
-    for (i, p) in params.iter().enumerate() {
-        let value = value_of(*p, p0[i], x[i]);
-        let se_x = (sigma2 * inverse[(i, i)]).max(0.0).sqrt();
-        // For a log-parameter x's error is the relative error; the trim's is in kg, judged
-        // against the net weight it corrects.
-        let (se, yardstick) = if p.multiplicative() {
-            (se_x * value, value.abs())
-        } else {
-            let net = crate::physics::steady(&base_model, &first.design, first.depth_m)
-                .net_weight_kg
-                .abs();
-            (se_x, value.abs().max(net))
-        };
-        if se.is_nan() || se > MAX_RELATIVE_STD_ERROR * yardstick {
-            return Err(ill(format!(
-                "the {} is not determined by this log: fitted {} ± {}{}, a standard error above {:.0} % of {}{}",
-                p.name(),
-                p.round(value),
-                round_significant(se, 2),
-                p.unit(),
-                MAX_RELATIVE_STD_ERROR * 100.0,
-                if p.multiplicative() { "the value" } else { "the net weight" },
-                p.hint()
+        // of `judge` judges when the dives do differ.)
+        let probe = solve::correlation_probe(mission, &base_model, dives, fit);
+        return Err(why
+            .ill(format!(
+                "the drag scale and the weight trim cannot be told apart{}: {}",
+                probe.map_or_else(String::new, |r| format!(" (correlation {r:+.4})")),
+                two_weights_hint(&weights)
             ))
             .into());
-        }
-        std_errors.push(se);
     }
+    let p0 = starting_values(mission, &befores[0], &first.design, fit);
+    let problem = solve::Problem {
+        mission,
+        base_model: &base_model,
+        dives,
+        fit,
+        p0: &p0,
+    };
+    let solved = solve::levenberg_marquardt(&problem, options.max_iterations, fixes, &why)?;
+    let net_weight_kg = crate::physics::steady(&base_model, &first.design, first.depth_m)
+        .net_weight_kg
+        .abs();
+    let judged = judge::judge(&solved, &p0, fit, fixes, net_weight_kg, &weights, &why)?;
+    let params = fit.fitted();
     let mut calibrated = mission.clone();
     for (i, p) in params.iter().enumerate() {
-        p.set(&mut calibrated, fitted_value(i));
+        p.set(&mut calibrated, solve::fitted_value(*p, p0[i], solved.x[i]));
     }
     if let Err(e) = crate::mission::validate::mission(&calibrated) {
-        return Err(ill(format!("the fitted mission is not valid: {e}")).into());
+        return Err(why
+            .ill(format!("the fitted mission is not valid: {e}"))
+            .into());
     }
     let mut dive_fits = Vec::with_capacity(dives.len());
     for (d, before) in dives.iter().zip(befores) {
@@ -797,10 +536,10 @@ pub fn calibrate_dives(
         added_mass_kg: calibrated.lander.added_mass_kg,
         weight_trim_before_kg: mission.lander.weight_trim_kg,
         weight_trim_kg: calibrated.lander.weight_trim_kg,
-        std_errors,
-        correlation,
-        condition_number,
-        iterations,
+        std_errors: judged.std_errors,
+        correlation: judged.correlation,
+        condition_number: judged.condition_number,
+        iterations: solved.iterations,
         before: dive_fits[0].before.clone(),
         after: dive_fits[0].after.clone(),
         dives: dive_fits,
@@ -808,72 +547,81 @@ pub fn calibrate_dives(
     })
 }
 
-/// The correlation of a two-parameter fit at its starting values (for the message refusing it):
-/// `None` when it cannot be evaluated.
-fn correlation_probe(
+/// Starting values: the drag scale matching the first dive's observed steady speed (a
+/// drag-only fit whose match is a valid mission); the mission's trim and added mass (a zero
+/// added mass cannot be scaled relatively: start from the rigid mass).
+fn starting_values(
     mission: &Mission,
-    base_model: &Model,
-    dives: &[Dive<'_>],
+    first_before: &Comparison,
+    first_design: &Design,
     fit: FitKind,
-) -> Option<f64> {
-    let p0: Vec<f64> = fit.fitted().iter().map(|p| p.get(mission)).collect();
-    let steps = jacobian_steps(fit);
-    let res = |x: &DVector<f64>| residuals(mission, base_model, dives, fit, &p0, x);
-    let x = DVector::from_element(p0.len(), 0.0);
-    let r = res(&x)?;
-    let (jac, _) = jacobian(&res, &x, &r, &steps)?;
-    let inverse = (jac.transpose() * &jac).try_inverse()?;
-    let rho = inverse[(0, 1)] / (inverse[(0, 0)] * inverse[(1, 1)]).sqrt();
-    rho.is_finite().then_some(rho)
-}
-
-/// Central-difference Jacobian of `res` at `x` (steps `steps` per coordinate), one-sided where a
-/// probe leaves the physical range, with a flag per parameter saying it did (the parameter sits
-/// at the edge of its allowed range); `None` if the model cannot be evaluated on either side.
-fn jacobian(
-    res: &impl Fn(&DVector<f64>) -> Option<DVector<f64>>,
-    x: &DVector<f64>,
-    r: &DVector<f64>,
-    steps: &[f64],
-) -> Option<(DMatrix<f64>, Vec<bool>)> {
-    let mut j = DMatrix::zeros(r.len(), x.len());
-    let mut at_limit = vec![false; x.len()];
-    for k in 0..x.len() {
-        let h = steps[k];
-        let mut up = x.clone();
-        up[k] += h;
-        let mut down = x.clone();
-        down[k] -= h;
-        let column = match (res(&up), res(&down)) {
-            (Some(ru), Some(rd)) => (ru - rd) / (2.0 * h),
-            (Some(ru), None) => {
-                at_limit[k] = true;
-                (ru - r) / h
-            }
-            (None, Some(rd)) => {
-                at_limit[k] = true;
-                (r - rd) / h
-            }
-            (None, None) => return None,
-        };
-        j.set_column(k, &column);
-    }
-    Some((j, at_limit))
-}
-
-/// The finite-difference step of each parameter `fit` fits: [`JACOBIAN_STEP`] for a
-/// multiplicative parameter (a scale), [`TRIM_JACOBIAN_STEP_KG`] for the weight trim (kg).
-fn jacobian_steps(fit: FitKind) -> Vec<f64> {
+) -> Vec<f64> {
     fit.fitted()
         .iter()
-        .map(|p| {
-            if p.multiplicative() {
-                JACOBIAN_STEP
-            } else {
-                TRIM_JACOBIAN_STEP_KG
+        .map(|p| match p {
+            Parameter::DragScale => first_before
+                .steady_match_drag_scale
+                .filter(|s| {
+                    let mut trial = mission.clone();
+                    trial.drag.scale = *s;
+                    fit == FitKind::Drag && crate::mission::validate::mission(&trial).is_ok()
+                })
+                .unwrap_or(mission.drag.scale),
+            Parameter::AddedMass => {
+                if mission.lander.added_mass_kg > 0.0 {
+                    mission.lander.added_mass_kg
+                } else {
+                    crate::physics::lander::rigid_body_mass_kg(mission, first_design)
+                }
             }
+            Parameter::WeightTrim => mission.lander.weight_trim_kg,
         })
         .collect()
+}
+
+/// What a refusal names: the logs and the fit.
+struct Why<'a> {
+    names: &'a str,
+    fit: FitKind,
+}
+
+impl Why<'_> {
+    /// The logs cannot determine the fit.
+    fn ill(&self, reason: String) -> FitError {
+        FitError::IllConditioned {
+            log: self.names.to_string(),
+            fit: self.fit.name(),
+            reason,
+        }
+    }
+
+    /// The iteration stopped without a fit after `iterations`.
+    fn not_converged(&self, iterations: usize, reason: String) -> FitError {
+        FitError::NotConverged {
+            log: self.names.to_string(),
+            fit: self.fit.name(),
+            iterations,
+            reason,
+        }
+    }
+}
+
+/// Why drag and trim cannot be told apart at these net weights, and what would separate them.
+fn two_weights_hint(weights: &[f64]) -> String {
+    format!(
+        "{} at {}; a dive at another net weight (e.g. the same lander with 50 kg more or less \
+         ballast) would separate them: give it with another --log",
+        if weights.len() == 1 {
+            "every dive is at one net weight".to_string()
+        } else {
+            "the dives' net weights differ too little to tell them apart".to_string()
+        },
+        weights
+            .iter()
+            .map(|w| format!("{w:.1} kg"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    )
 }
 
 #[cfg(test)]
