@@ -333,18 +333,7 @@ impl App {
             velocity_series.retain(|p| p.0 <= t_s / 60.0);
             velocity_series.push((t_s / 60.0, 0.0));
         }
-        let mut log_depth = Vec::new();
-        let mut log_velocity = Vec::new();
-        for log in logs {
-            log_depth.extend(log.points.iter().map(|p| (p.t_s / 60.0, -p.depth_m)));
-            log_velocity.extend(log.points.windows(2).map(|w| {
-                let dt = w[1].t_s - w[0].t_s;
-                (
-                    (w[0].t_s + w[1].t_s) / 120.0,
-                    (w[1].depth_m - w[0].depth_m) / dt,
-                )
-            }));
-        }
+        let (log_depth, log_velocity) = log_series(logs);
         let plan = crate::plan::plan(&physics_model, &design, depth_m, None);
         let monte_carlo = (!mission.uncertainty.is_zero()).then(|| {
             crate::montecarlo::run(
@@ -387,56 +376,7 @@ impl App {
             .fold(0.0_f64, f64::max);
         let v_max_m_s = if v_end > 0.0 { v_end * 1.15 } else { 1.0 };
 
-        let s = &mission.search;
-        let fit = (mission.drag.plate_fit_min_m2, mission.drag.plate_fit_max_m2);
-        let spheres_ok = (s.spheres_min..=s.spheres_max).contains(&design.spheres);
-        let ballast_ok = (s.ballast_min_kg..=s.ballast_max_kg).contains(&design.ballast_kg);
-        let plate_in_search =
-            (s.plate_area_min_m2..=s.plate_area_max_m2).contains(&design.plate_area_m2);
-        let plate_in_fit = physics::lander::plate_area_in_fit(mission, design.plate_area_m2);
-        let mut notes = Vec::new();
-        if !spheres_ok {
-            notes.push(format!(
-                "spheres {} outside the search space {}–{}",
-                design.spheres, s.spheres_min, s.spheres_max
-            ));
-        }
-        if !ballast_ok {
-            notes.push(format!(
-                "ballast {} kg outside the search space {}–{} kg",
-                trim_number(design.ballast_kg, 1, 3),
-                s.ballast_min_kg,
-                s.ballast_max_kg
-            ));
-        }
-        if !plate_in_search {
-            notes.push(format!(
-                "plate {} m² outside the search space {}–{} m²",
-                trim_number(design.plate_area_m2, 2, 4),
-                s.plate_area_min_m2,
-                s.plate_area_max_m2
-            ));
-        }
-        if !plate_in_fit {
-            notes.push(format!(
-                "plate {} m² outside the drag fit {}–{} m²: drag extrapolated (Eq. 9)",
-                trim_number(design.plate_area_m2, 2, 4),
-                fit.0,
-                fit.1
-            ));
-        }
-        let plate_flag = match (plate_in_search, plate_in_fit) {
-            (true, true) => None,
-            (false, true) => Some("search"),
-            (true, false) => Some("fit"),
-            (false, false) => Some("search, fit"),
-        };
-        let flags = [
-            None,
-            (!spheres_ok).then_some("search"),
-            (!ballast_ok).then_some("search"),
-            plate_flag,
-        ];
+        let (notes, flags) = search_notes(mission, &design);
 
         let current_point = match (
             assessment.steady.descent_time_h,
@@ -477,4 +417,77 @@ impl App {
             current_point,
         }
     }
+}
+
+/// The notes and per-field flags (`search`, `fit`) of a design outside the search space or
+/// the drag fit; flags in the design pane's field order (depth, spheres, ballast, plate).
+fn search_notes(mission: &Mission, design: &Design) -> (Vec<String>, [Option<&'static str>; 4]) {
+    let s = &mission.search;
+    let fit = (mission.drag.plate_fit_min_m2, mission.drag.plate_fit_max_m2);
+    let spheres_ok = (s.spheres_min..=s.spheres_max).contains(&design.spheres);
+    let ballast_ok = (s.ballast_min_kg..=s.ballast_max_kg).contains(&design.ballast_kg);
+    let plate_in_search =
+        (s.plate_area_min_m2..=s.plate_area_max_m2).contains(&design.plate_area_m2);
+    let plate_in_fit = physics::lander::plate_area_in_fit(mission, design.plate_area_m2);
+    let mut notes = Vec::new();
+    if !spheres_ok {
+        notes.push(format!(
+            "spheres {} outside the search space {}–{}",
+            design.spheres, s.spheres_min, s.spheres_max
+        ));
+    }
+    if !ballast_ok {
+        notes.push(format!(
+            "ballast {} kg outside the search space {}–{} kg",
+            trim_number(design.ballast_kg, 1, 3),
+            s.ballast_min_kg,
+            s.ballast_max_kg
+        ));
+    }
+    if !plate_in_search {
+        notes.push(format!(
+            "plate {} m² outside the search space {}–{} m²",
+            trim_number(design.plate_area_m2, 2, 4),
+            s.plate_area_min_m2,
+            s.plate_area_max_m2
+        ));
+    }
+    if !plate_in_fit {
+        notes.push(format!(
+            "plate {} m² outside the drag fit {}–{} m²: drag extrapolated (Eq. 9)",
+            trim_number(design.plate_area_m2, 2, 4),
+            fit.0,
+            fit.1
+        ));
+    }
+    let plate_flag = match (plate_in_search, plate_in_fit) {
+        (true, true) => None,
+        (false, true) => Some("search"),
+        (true, false) => Some("fit"),
+        (false, false) => Some("search, fit"),
+    };
+    let flags = [
+        None,
+        (!spheres_ok).then_some("search"),
+        (!ballast_ok).then_some("search"),
+        plate_flag,
+    ];
+    (notes, flags)
+}
+
+/// The logs' fixes as chart points: depth (min, −m) and the velocity between fixes (min, m/s).
+fn log_series(logs: &[DiveLog]) -> (Vec<(f64, f64)>, Vec<(f64, f64)>) {
+    let mut log_depth = Vec::new();
+    let mut log_velocity = Vec::new();
+    for log in logs {
+        log_depth.extend(log.points.iter().map(|p| (p.t_s / 60.0, -p.depth_m)));
+        log_velocity.extend(log.points.windows(2).map(|w| {
+            let dt = w[1].t_s - w[0].t_s;
+            (
+                (w[0].t_s + w[1].t_s) / 120.0,
+                (w[1].depth_m - w[0].depth_m) / dt,
+            )
+        }));
+    }
+    (log_depth, log_velocity)
 }

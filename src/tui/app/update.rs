@@ -274,6 +274,74 @@ impl App {
                     Mode::Log
                 };
             }
+            Action::FocusNext
+            | Action::FocusPrev
+            | Action::Up
+            | Action::Down
+            | Action::First
+            | Action::Last => self.navigate(action),
+            Action::Adjust(dir, _)
+                if self.has_inventory() && matches!(self.field, Field::Ballast | Field::Plate) =>
+            {
+                self.step_buildable(self.field, dir);
+            }
+            Action::Adjust(dir, step) => {
+                let field = self.field;
+                let value = round_micro(self.value(field) + f64::from(dir) * field.step(step));
+                if let Err(e) = self.try_set(field, value) {
+                    self.error(format!("not changed: {e}"));
+                }
+            }
+            Action::StartEdit => {
+                self.mode = Mode::EditValue {
+                    field: self.field,
+                    input: String::new(),
+                    error: None,
+                };
+            }
+            Action::Pick => self.pick(),
+            Action::CycleChart => self.cycle_chart(),
+            Action::RecomputePareto => self.recompute_pareto(),
+            Action::ToggleModel => self.toggle_model(),
+            Action::CycleView => self.cycle_view(),
+            Action::ToggleMapQuantity => self.toggle_map_quantity(),
+            Action::WriteSheet => {
+                self.mode = Mode::SheetPath {
+                    input: self.default_sheet_path().display().to_string(),
+                    error: None,
+                    overwrite_armed: false,
+                };
+            }
+            Action::Save => {
+                if self.confirm_failing(failing_armed, "s") {
+                    self.save(false);
+                }
+            }
+            Action::SaveAs => {
+                if self.confirm_failing(failing_armed, "S") {
+                    self.ask_path(false);
+                }
+            }
+            Action::Input(c) => self.edit_text(Some(c)),
+            Action::Backspace => self.edit_text(None),
+            Action::Cancel => {
+                if let Mode::Recover { path, .. } = &self.mode {
+                    let kept = format!("kept {}: it is offered again next time", path.display());
+                    self.info(kept);
+                }
+                self.mode = Mode::Normal;
+            }
+            Action::Restore => self.restore_recovery(),
+            Action::Discard => self.discard_recovery(),
+            // Only on the main screen (handled by `station_update`).
+            Action::OpenStations => {}
+            Action::Submit => self.submit(),
+        }
+    }
+
+    /// Focus and cursor moves: Tab between panes, up and down a pane, to its first or last row.
+    fn navigate(&mut self, action: Action) {
+        match action {
             Action::FocusNext | Action::FocusPrev if self.view != BodyView::Charts => {
                 self.focus = Pane::Design;
                 self.info("the Pareto pane is hidden in this view: v shows it again");
@@ -300,132 +368,76 @@ impl App {
                 let n = self.pareto.as_ref().map_or(0, |p| p.points.len());
                 self.pareto_cursor = n.saturating_sub(1);
             }
-            Action::Adjust(dir, _)
-                if self.has_inventory() && matches!(self.field, Field::Ballast | Field::Plate) =>
-            {
-                self.step_buildable(self.field, dir);
+            _ => {}
+        }
+    }
+
+    /// The chart cycles depth → velocity → both.
+    fn cycle_chart(&mut self) {
+        self.chart = match self.chart {
+            ChartMode::Depth => ChartMode::Velocity,
+            ChartMode::Velocity => ChartMode::Both,
+            ChartMode::Both => ChartMode::Depth,
+        };
+    }
+
+    /// The body cycles charts → design map → whole dive.
+    fn cycle_view(&mut self) {
+        self.view = match self.view {
+            BodyView::Charts => BodyView::Map,
+            BodyView::Map => BodyView::Dive,
+            BodyView::Dive => BodyView::Charts,
+        };
+        if self.view != BodyView::Charts {
+            self.focus = Pane::Design;
+        }
+        self.recompute();
+    }
+
+    /// The design map shades descent time or subsidence.
+    fn toggle_map_quantity(&mut self) {
+        self.map_quantity = match self.map_quantity {
+            MapQuantity::DescentTime => MapQuantity::Subsidence,
+            MapQuantity::Subsidence => MapQuantity::DescentTime,
+        };
+        self.recompute();
+        if self.view != BodyView::Map {
+            self.info(format!(
+                "the design map will shade {}: v opens it",
+                self.map_quantity.name()
+            ));
+        }
+    }
+
+    /// Typing in a prompt: `Some(c)` appends, `None` deletes the last character.
+    fn edit_text(&mut self, c: Option<char>) {
+        let edit = |input: &mut String| match c {
+            Some(c) => input.push(c),
+            None => {
+                input.pop();
             }
-            Action::Adjust(dir, step) => {
-                let field = self.field;
-                let value = round_micro(self.value(field) + f64::from(dir) * field.step(step));
-                if let Err(e) = self.try_set(field, value) {
-                    self.error(format!("not changed: {e}"));
-                }
+        };
+        match &mut self.mode {
+            Mode::EditValue { input, error, .. } => {
+                edit(input);
+                *error = None;
             }
-            Action::StartEdit => {
-                self.mode = Mode::EditValue {
-                    field: self.field,
-                    input: String::new(),
-                    error: None,
-                };
+            Mode::SavePath {
+                input,
+                error,
+                overwrite_armed,
+                ..
             }
-            Action::Pick => self.pick(),
-            Action::CycleChart => {
-                self.chart = match self.chart {
-                    ChartMode::Depth => ChartMode::Velocity,
-                    ChartMode::Velocity => ChartMode::Both,
-                    ChartMode::Both => ChartMode::Depth,
-                };
+            | Mode::SheetPath {
+                input,
+                error,
+                overwrite_armed,
+            } => {
+                edit(input);
+                *error = None;
+                *overwrite_armed = false;
             }
-            Action::RecomputePareto => self.recompute_pareto(),
-            Action::ToggleModel => self.toggle_model(),
-            Action::CycleView => {
-                self.view = match self.view {
-                    BodyView::Charts => BodyView::Map,
-                    BodyView::Map => BodyView::Dive,
-                    BodyView::Dive => BodyView::Charts,
-                };
-                if self.view != BodyView::Charts {
-                    self.focus = Pane::Design;
-                }
-                self.recompute();
-            }
-            Action::ToggleMapQuantity => {
-                self.map_quantity = match self.map_quantity {
-                    MapQuantity::DescentTime => MapQuantity::Subsidence,
-                    MapQuantity::Subsidence => MapQuantity::DescentTime,
-                };
-                self.recompute();
-                if self.view != BodyView::Map {
-                    self.info(format!(
-                        "the design map will shade {}: v opens it",
-                        self.map_quantity.name()
-                    ));
-                }
-            }
-            Action::WriteSheet => {
-                self.mode = Mode::SheetPath {
-                    input: self.default_sheet_path().display().to_string(),
-                    error: None,
-                    overwrite_armed: false,
-                };
-            }
-            Action::Save => {
-                if self.confirm_failing(failing_armed, "s") {
-                    self.save(false);
-                }
-            }
-            Action::SaveAs => {
-                if self.confirm_failing(failing_armed, "S") {
-                    self.ask_path(false);
-                }
-            }
-            Action::Input(c) => match &mut self.mode {
-                Mode::EditValue { input, error, .. } => {
-                    input.push(c);
-                    *error = None;
-                }
-                Mode::SavePath {
-                    input,
-                    error,
-                    overwrite_armed,
-                    ..
-                }
-                | Mode::SheetPath {
-                    input,
-                    error,
-                    overwrite_armed,
-                } => {
-                    input.push(c);
-                    *error = None;
-                    *overwrite_armed = false;
-                }
-                _ => {}
-            },
-            Action::Backspace => match &mut self.mode {
-                Mode::EditValue { input, error, .. } => {
-                    input.pop();
-                    *error = None;
-                }
-                Mode::SavePath {
-                    input,
-                    error,
-                    overwrite_armed,
-                    ..
-                }
-                | Mode::SheetPath {
-                    input,
-                    error,
-                    overwrite_armed,
-                } => {
-                    input.pop();
-                    *error = None;
-                    *overwrite_armed = false;
-                }
-                _ => {}
-            },
-            Action::Cancel => {
-                if let Mode::Recover { path, .. } = &self.mode {
-                    let kept = format!("kept {}: it is offered again next time", path.display());
-                    self.info(kept);
-                }
-                self.mode = Mode::Normal;
-            }
-            Action::Restore => self.restore_recovery(),
-            Action::Discard => self.discard_recovery(),
-            // Only on the main screen (handled by `station_update`).
-            Action::OpenStations => {}
-            Action::Submit => self.submit(),
+            _ => {}
         }
     }
 
