@@ -127,6 +127,125 @@ fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= MODEL_TOLERANCE * a.abs().max(b.abs()).max(1e-300)
 }
 
+/// One data row of a Pareto CSV (`line` at `line_no`), checked: its fields, the search space,
+/// the figures the model gives its design and the mission's limits.
+fn row(
+    file: &str,
+    mission: &Mission,
+    physics_model: &crate::physics::Model,
+    line_no: usize,
+    line: &str,
+) -> Result<ParetoPoint, ParetoFileError> {
+    let row_err = |line: usize, column: Option<usize>, message: String| ParetoFileError::Row {
+        file: file.to_string(),
+        line,
+        column,
+        message,
+    };
+    let fields: Vec<&str> = line.split(',').collect();
+    if fields.len() != COLUMNS.len() {
+        return Err(row_err(
+            line_no,
+            None,
+            format!(
+                "{} fields; expected {} ({})",
+                fields.len(),
+                COLUMNS.len(),
+                COLUMNS.join(",")
+            ),
+        ));
+    }
+    let mut columns = [0usize; 6];
+    let mut at = 1;
+    for (c, f) in fields.iter().enumerate() {
+        columns[c] = at;
+        at += f.chars().count() + 1;
+    }
+    let bad = |c: usize, why: &str| {
+        row_err(
+            line_no,
+            Some(columns[c]),
+            format!("{} = '{}': {why}", COLUMNS[c], fields[c].trim()),
+        )
+    };
+    let spheres: u32 = fields[0]
+        .trim()
+        .parse()
+        .map_err(|_| bad(0, "must be a whole number of spheres"))?;
+    let mut v = [0.0f64; 5];
+    for c in 1..6 {
+        v[c - 1] = fields[c]
+            .trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| bad(c, "must be a finite number"))?;
+    }
+    let design = Design {
+        spheres,
+        ballast_kg: v[0],
+        plate_area_m2: v[1],
+    };
+    let s = &mission.search;
+    if !(s.spheres_min..=s.spheres_max).contains(&spheres) {
+        return Err(bad(
+            0,
+            &format!(
+                "outside the search space {}-{}",
+                s.spheres_min, s.spheres_max
+            ),
+        ));
+    }
+    if !(s.ballast_min_kg..=s.ballast_max_kg).contains(&v[0]) {
+        return Err(bad(
+            1,
+            &format!(
+                "outside the search space [{}, {}] kg",
+                s.ballast_min_kg, s.ballast_max_kg
+            ),
+        ));
+    }
+    if !(s.plate_area_min_m2..=s.plate_area_max_m2).contains(&v[1]) {
+        return Err(bad(
+            2,
+            &format!(
+                "outside the search space [{}, {}] m²",
+                s.plate_area_min_m2, s.plate_area_max_m2
+            ),
+        ));
+    }
+    let Some(model) = point_of(physics_model, design) else {
+        return Err(bad(1, "this design does not sink in this mission's model"));
+    };
+    for (c, (got, want)) in [
+        (3, (v[2], model.terminal_velocity_m_s)),
+        (4, (v[3], model.descent_time_h)),
+        (5, (v[4], model.subsidence_mm)),
+    ] {
+        if !close(got, want) {
+            return Err(bad(c, &format!("the model gives {want} for this design")));
+        }
+    }
+    if model.descent_time_h > mission.limits.max_descent_time_h {
+        return Err(bad(
+            4,
+            &format!("exceeds the limit {} h", mission.limits.max_descent_time_h),
+        ));
+    }
+    if model.subsidence_mm > mission.limits.max_subsidence_mm {
+        return Err(bad(
+            5,
+            &format!("exceeds the limit {} mm", mission.limits.max_subsidence_mm),
+        ));
+    }
+    Ok(ParetoPoint {
+        design,
+        terminal_velocity_m_s: v[2],
+        descent_time_h: v[3],
+        subsidence_mm: v[4],
+    })
+}
+
 /// Parses a Pareto CSV `text` (named `file` in messages) and checks it against `mission`:
 /// provenance (mission name and model fingerprint), every row's fields, that each design lies in
 /// the search space, meets the limits and has the figures the model gives it.
@@ -225,108 +344,7 @@ pub fn parse(text: &str, file: &str, mission: &Mission) -> Result<ParetoSet, Par
     let physics_model = crate::physics::Model::new(mission);
     let mut points = Vec::with_capacity(rows.len());
     for (line_no, line) in rows {
-        let fields: Vec<&str> = line.split(',').collect();
-        if fields.len() != COLUMNS.len() {
-            return Err(row_err(
-                line_no,
-                None,
-                format!(
-                    "{} fields; expected {} ({})",
-                    fields.len(),
-                    COLUMNS.len(),
-                    COLUMNS.join(",")
-                ),
-            ));
-        }
-        let mut columns = [0usize; 6];
-        let mut at = 1;
-        for (c, f) in fields.iter().enumerate() {
-            columns[c] = at;
-            at += f.chars().count() + 1;
-        }
-        let bad = |c: usize, why: &str| {
-            row_err(
-                line_no,
-                Some(columns[c]),
-                format!("{} = '{}': {why}", COLUMNS[c], fields[c].trim()),
-            )
-        };
-        let spheres: u32 = fields[0]
-            .trim()
-            .parse()
-            .map_err(|_| bad(0, "must be a whole number of spheres"))?;
-        let mut v = [0.0f64; 5];
-        for c in 1..6 {
-            v[c - 1] = fields[c]
-                .trim()
-                .parse::<f64>()
-                .ok()
-                .filter(|x| x.is_finite())
-                .ok_or_else(|| bad(c, "must be a finite number"))?;
-        }
-        let design = Design {
-            spheres,
-            ballast_kg: v[0],
-            plate_area_m2: v[1],
-        };
-        let s = &mission.search;
-        if !(s.spheres_min..=s.spheres_max).contains(&spheres) {
-            return Err(bad(
-                0,
-                &format!(
-                    "outside the search space {}-{}",
-                    s.spheres_min, s.spheres_max
-                ),
-            ));
-        }
-        if !(s.ballast_min_kg..=s.ballast_max_kg).contains(&v[0]) {
-            return Err(bad(
-                1,
-                &format!(
-                    "outside the search space [{}, {}] kg",
-                    s.ballast_min_kg, s.ballast_max_kg
-                ),
-            ));
-        }
-        if !(s.plate_area_min_m2..=s.plate_area_max_m2).contains(&v[1]) {
-            return Err(bad(
-                2,
-                &format!(
-                    "outside the search space [{}, {}] m²",
-                    s.plate_area_min_m2, s.plate_area_max_m2
-                ),
-            ));
-        }
-        let Some(model) = point_of(&physics_model, design) else {
-            return Err(bad(1, "this design does not sink in this mission's model"));
-        };
-        for (c, (got, want)) in [
-            (3, (v[2], model.terminal_velocity_m_s)),
-            (4, (v[3], model.descent_time_h)),
-            (5, (v[4], model.subsidence_mm)),
-        ] {
-            if !close(got, want) {
-                return Err(bad(c, &format!("the model gives {want} for this design")));
-            }
-        }
-        if model.descent_time_h > mission.limits.max_descent_time_h {
-            return Err(bad(
-                4,
-                &format!("exceeds the limit {} h", mission.limits.max_descent_time_h),
-            ));
-        }
-        if model.subsidence_mm > mission.limits.max_subsidence_mm {
-            return Err(bad(
-                5,
-                &format!("exceeds the limit {} mm", mission.limits.max_subsidence_mm),
-            ));
-        }
-        points.push(ParetoPoint {
-            design,
-            terminal_velocity_m_s: v[2],
-            descent_time_h: v[3],
-            subsidence_mm: v[4],
-        });
+        points.push(row(file, mission, &physics_model, line_no, line)?);
     }
     if points.is_empty() {
         return Err(prov_err(
