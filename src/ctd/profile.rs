@@ -222,8 +222,7 @@ fn sort(scans: &[Scan]) -> Sorted {
             && s.practical_salinity.is_finite())
         {
             missing += 1;
-        } else if p > MAX_PRESSURE_DBAR
-            || p < -100.0
+        } else if !(-100.0..=MAX_PRESSURE_DBAR).contains(&p)
             || s.temperature_c < teos10::T_RANGE_C.0
             || s.temperature_c > teos10::T_RANGE_C.1
             || s.practical_salinity < 0.0

@@ -476,7 +476,7 @@ fn search_notes(mission: &Mission, design: &Design) -> (Vec<String>, [Option<&'s
 }
 
 /// The logs' fixes as chart points: depth (min, −m) and the velocity between fixes (min, m/s).
-fn log_series(logs: &[DiveLog]) -> (Vec<(f64, f64)>, Vec<(f64, f64)>) {
+fn log_series(logs: &[DiveLog]) -> (Series, Series) {
     let mut log_depth = Vec::new();
     let mut log_velocity = Vec::new();
     for log in logs {
