@@ -742,7 +742,7 @@ const UNSHIPPED: &[(&str, &str, &str)] = &[
 /// The mission parsed for a probe; a `model = "cast"` mission reads the North Pacific fixture
 /// cast whatever path it names.
 fn probe_parse(text: &str) -> Result<lander::mission::Mission, lander::mission::MissionError> {
-    lander::mission::load::parse_with(text, "probe.toml", &|_| {
+    lander::load::parse_with(text, "probe.toml", &|_| {
         std::fs::read(root().join("tests/data/ctd/north-pacific-small.cnv"))
             .map_err(|e| e.to_string())
     })
