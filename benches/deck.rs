@@ -1,4 +1,4 @@
-//! Issue 12's speed targets: the exact buildable Pareto set of the example inventory (< 20 ms)
+//! Deck speed targets: the exact buildable Pareto set of the example inventory (< 20 ms)
 //! and a 50-station cruise with a 10 000-sample Monte Carlo per station (< 1 s on two cores).
 
 use criterion::{Criterion, criterion_group, criterion_main};

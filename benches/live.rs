@@ -1,4 +1,4 @@
-//! Live tracking speed: one fix through parse, filter, refit and re-prediction (issue 10: under
+//! Live tracking speed: one fix through parse, filter, refit and re-prediction (target: under
 //! 1 ms), and a three-hour feed at one fix per second (about 10 800 fixes and 21 600 ship
 //! sentences) through the session and JSON Lines (under 2 s; the real command is timed in
 //! docs/src/live.md).

@@ -1,5 +1,5 @@
-//! Panics, hangs and unbounded memory (issue 13 §4), files written (§5) and messages (§6):
-//! every example of the issue, run through the binary.
+//! Panics, hangs and unbounded memory, files written and messages: inputs that once broke
+//! the program, run through the binary.
 
 mod common;
 use std::path::Path;

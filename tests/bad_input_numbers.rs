@@ -1,4 +1,4 @@
-//! Bad numbers (issue 13 §3): every mission value and every override has a physical range,
+//! Bad numbers: every mission value and every override has a physical range,
 //! checked on load for the whole file, and a result that is not finite and sane is refused.
 
 mod common;

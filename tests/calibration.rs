@@ -31,7 +31,7 @@ fn shipped_calibrated_mission_is_what_its_command_makes() {
         prepared.text, shipped,
         "{CALIBRATED} is stale: rerun `cargo run -- calibrate --write {CALIBRATED}`"
     );
-    // The fivefold bound of issue 5 on the 2021 log.
+    // The fit cuts the RMS depth error on the 2021 log at least fivefold.
     let c = &prepared.calibration;
     assert!(
         c.rms_after_m() * 5.0 <= c.rms_before_m(),

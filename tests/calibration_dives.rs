@@ -1,4 +1,4 @@
-//! Calibration through the water column and across dives (issue 11, items 4 and 5): per-part
+//! Calibration through the water column and across dives: per-part
 //! reference densities, the weight trim, the shipped calibrated sea-water mission against the
 //! 2021 dive, the refusal of a fit one dive cannot determine, and two generated dives at two
 //! ballast masses that determine drag and weight together.
@@ -107,7 +107,7 @@ fn reference_density_keys_are_checked_and_optional() {
     assert!((w(&sea_heavy) - w(&sea) - 10.0).abs() < 1e-9);
 }
 
-/// Issue 11 item 4: the calibrated sea-water mission lands the 2021 design within 5 % of the
+/// The calibrated sea-water mission lands the 2021 design within 5 % of the
 /// observed landing with an RMS depth error at the fixes of at most 150 m, and is what its
 /// command makes.
 #[test]
@@ -230,7 +230,7 @@ fn generated_log(
     out
 }
 
-/// Issue 11 item 5: two generated dives at two ballast masses determine drag and weight trim
+/// Two generated dives at two ballast masses determine drag and weight trim
 /// together; the fit recovers both to 2 %, through the library and the command line.
 #[test]
 fn two_ballast_masses_recover_drag_and_weight_trim() {
@@ -329,7 +329,7 @@ fn two_ballast_masses_recover_drag_and_weight_trim() {
     assert!(v["weight_trim_std_error_kg"].as_f64().unwrap() > 0.0);
 }
 
-/// Issue 11 item 6: a model that misses its own dive log by more than 10 % in landing time
+/// A model that misses its own dive log by more than 10 % in landing time
 /// says so in one line, with the calibrated figure, in `simulate`, `check` and the sheet; the
 /// calibrated mission does not.
 #[test]

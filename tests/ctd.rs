@@ -1,4 +1,4 @@
-//! The Sea-Bird `.cnv` parser and the cast processing (issue 11 item 1), on fixtures derived
+//! The Sea-Bird `.cnv` parser and the cast processing, on fixtures derived
 //! from real casts (tests/data/ctd/README.md) and hand-made variants and error cases.
 
 use lander::ctd::cnv::{self, CnvError};

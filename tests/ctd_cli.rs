@@ -1,4 +1,4 @@
-//! `lander ctd` and missions with `[water] model = "cast"` (issue 11 items 1–3, Bad input).
+//! `lander ctd` and missions with `[water] model = "cast"` (reading, writing and bad input).
 
 mod common;
 

@@ -1,4 +1,4 @@
-//! Issue 12: the buoyancy budget, the inventory, `lander migrate`, `lander cruise`.
+//! The deck: the buoyancy budget, the inventory, `lander migrate`, `lander cruise`.
 
 mod common;
 

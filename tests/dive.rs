@@ -1,4 +1,4 @@
-//! The whole dive (issue 6): sea water, and the paper's figures left untouched by it.
+//! The whole dive: sea water, and the paper's figures left untouched by it.
 
 mod common;
 

@@ -1,4 +1,4 @@
-//! Property tests of the rule "accepted input ⇒ finite, physically sane output" (issue 13 §7)
+//! Property tests of the rule "accepted input ⇒ finite, physically sane output"
 //! for the core of every subcommand: check/assess, simulate (both integrators), the dive plan,
 //! sweep, Monte Carlo, optimize, the fit tables and the dive log parser, and the TEOS-10 table
 //! for every profile the validator accepts.

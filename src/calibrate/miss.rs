@@ -1,6 +1,6 @@
 //! Does the mission's model agree with its own dive logs? When it misses a logged landing by
 //! more than [`MISS_FRACTION`], every front end says so in one line with the calibrated figure
-//! beside it (issue 11 item 6): `simulate`, `check`, the pre-dive sheet and the planner.
+//! beside it: `simulate`, `check`, the pre-dive sheet and the planner.
 //!
 //! Pure: the logs come in parsed. Each log is simulated with its own dive (the design and depth
 //! of its `# dive:` line, else the mission's), so the verdict does not depend on the design

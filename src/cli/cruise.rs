@@ -1,4 +1,4 @@
-//! `lander cruise`: plan a list of stations with what is on deck (issue 12).
+//! `lander cruise`: plan a list of stations with what is on deck.
 
 use std::path::PathBuf;
 use std::process::ExitCode;

@@ -1,4 +1,5 @@
-//! CTD casts (Sea-Bird `.cnv`) in, a water column out (issue 11 items 1–3).
+//! CTD casts (Sea-Bird `.cnv`) in, a water column out: parse, process and use as a mission's
+//! water.
 //!
 //! - [`cnv`]: the pure parser, bytes → [`cnv::Cast`] (header, columns, scans) or a
 //!   [`cnv::CnvError`] naming the line.

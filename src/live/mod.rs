@@ -1,4 +1,4 @@
-//! Live descent tracking (issue 10): follow the lander on the ship's USBL feed and re-predict
+//! Live descent tracking: follow the lander on the ship's USBL feed and re-predict
 //! its landing.
 //!
 //! ```text

@@ -1,4 +1,4 @@
-//! The optional mission tables for the whole dive (issue 6): the water column, how buoyancy
+//! The optional mission tables for the whole dive: the water column, how buoyancy
 //! changes with it, the ascent after release, the current and the declared uncertainties.
 //!
 //! Also their validation: every value is checked with its key and allowed range.

@@ -1,4 +1,4 @@
-//! The optional `[live]` table: settings of `lander live` (issue 10). Plain data and its
+//! The optional `[live]` table: settings of `lander live`. Plain data and its
 //! validation; the live tracker reads it, nothing in the model does (it is not part of the
 //! mission's fingerprint).
 

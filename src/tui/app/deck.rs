@@ -1,4 +1,4 @@
-//! The planner with what is on deck (issue 12): when the mission has an `[inventory]`, the
+//! The planner with what is on deck: when the mission has an `[inventory]`, the
 //! Pareto picker and the design map's Pareto marks hold buildable designs, and ←→ on ballast
 //! or plate step through the values the deck can build.
 

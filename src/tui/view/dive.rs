@@ -1,4 +1,4 @@
-//! The whole dive (issue 6): descent, ascent after release, the surfacing time with the
+//! The whole dive: descent, ascent after release, the surfacing time with the
 //! mission's planned bottom time, the drift as numbers and as a small plan view (drop `D`,
 //! landing `L`, surfacing `S`, north up), and the Monte Carlo's percentiles and failure
 //! probabilities. What the mission does not declare (no current, no uncertainty, no bottom

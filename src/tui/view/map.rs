@@ -1,4 +1,4 @@
-//! The design map (issue 7, the paper's Figure 5 for the site in hand): descent time or
+//! The design map (the paper's Figure 5 for the site in hand): descent time or
 //! subsidence over ballast (across) × plate area (up) at the current sphere count, one
 //! character per swept design. Shade characters give the band (`░▒▓█`, lightest the smallest
 //! value), `✗` a design that fails a check, `○` a Pareto design with this sphere count and `◆`
