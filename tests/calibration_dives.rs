@@ -365,8 +365,8 @@ fn a_model_off_its_log_says_so_in_simulate_check_and_the_sheet() {
     );
 }
 
-/// The planner's part of item 6: the flag is derived once with the model (not per keystroke),
-/// names the calibrated figure, goes when `m` switches to the calibrated model, and the
+/// The planner's model-misses-its-log flag: derived once with the model (not per keystroke),
+/// it names the calibrated figure, goes when `m` switches to the calibrated model, and the
 /// calibrated sea-water mission has none; its switch takes the trim off and back.
 #[test]
 fn the_planner_flags_a_model_off_its_log_and_m_clears_it() {

@@ -547,8 +547,8 @@ fn hint_bar_and_log_overlay_are_shown() {
     let screen = text(&drive(&mut a, 80, 24, vec![]));
     let last = screen.lines().last().unwrap_or("");
     assert!(last.contains("? help") && last.contains("q quit"), "{last}");
-    // The paper's model misses its own log's landing by 54 %: the status line says so (issue
-    // 11 item 6), the chart title keeps the RMS.
+    // The paper's model misses its own log's landing by 54 %: the status line says so, the
+    // chart title keeps the RMS.
     assert!(
         screen
             .contains(" ! model misses sea-trial-2021.csv: lands 148 vs 96 min; calibrated 99 (m)"),
