@@ -344,3 +344,36 @@ fn a_pressure_label_that_contradicts_the_name_is_taken_with_a_warning() {
         cast.scans[0]
     );
 }
+
+#[test]
+fn only_the_used_columns_are_read() {
+    // The North Pacific cast is fixed-width; its column 5 (sbeox0Mm/Kg) is not used, so text
+    // there is not read, while the same text in the temperature column is refused.
+    let np = fixture("north-pacific-small.cnv");
+    let text = String::from_utf8_lossy(&np).into_owned();
+    let first = text
+        .split_once("*END*")
+        .expect("end")
+        .1
+        .lines()
+        .find(|l| !l.trim().is_empty())
+        .expect("a data line")
+        .to_string();
+    let oxygen = &first[44..55];
+    assert!(oxygen.trim().parse::<f64>().is_ok(), "`{oxygen}`");
+    let unused = edit(
+        &np,
+        &first,
+        &format!("{}{:>11}{}", &first[..44], "n/a", &first[55..]),
+    );
+    let a = cnv::parse(&unused).expect("an unused column is not read");
+    let b = cnv::parse(&np).expect("parses");
+    assert_eq!(a.scans, b.scans);
+    let used = edit(
+        &np,
+        &first,
+        &format!("{}{:>11}{}", &first[..22], "n/a", &first[33..]),
+    );
+    let e = parse_err(&used);
+    assert!(e.message.contains("(t068C)"), "{e}");
+}

@@ -131,8 +131,8 @@ pub fn steady(model: &Model, design: &Design, depth_m: f64) -> Steady {
 /// The paper's closed-form steady figures at constant water density (Appendix B, Eq. 11, 12,
 /// 14), ignoring `[water]` and `[buoyancy]`. The terminal velocity is the root of
 /// `D_q·v² + D_l·v = F_net`: the linear drag that the simulated descent (Eq. 3) feels counts
-/// here too, so the checks and the simulation agree (Appendix B drops it; for the paper's
-/// coefficients it moves v by 0.2 %).
+/// here too, so the checks and the simulation agree (Appendix B drops it; for Table 5's designs
+/// it makes v 0.06–0.26 % slower, `tests/paper.rs`).
 pub fn paper_steady(mission: &Mission, design: &Design, depth_m: f64) -> Steady {
     let net_weight_kg = lander::net_weight_kg(mission, design);
     let net_force_n = net_weight_kg * mission.environment.gravity_m_s2;
