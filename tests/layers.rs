@@ -41,7 +41,12 @@ const LAYERS: &[(&str, &[&str])] = &[
     ),
     ("ship data", &["ctd", "live::sentence"]),
     ("physics", &["physics"]),
-    ("data", &["mission", "divelog", "fsutil", "input", "html"]),
+    (
+        "data",
+        &[
+            "mission", "divelog", "fsutil", "input", "html", "messages", "format", "rebase",
+        ],
+    ),
 ];
 
 /// Folders whose files still refer to each other in a circle, to be broken: every other folder

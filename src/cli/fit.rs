@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use super::args::Format;
 use super::compare::read_text;
-use super::{CliError, EXIT_OK, print};
+use super::{CliError, EXIT_OK};
 use crate::calibrate::coeffs::{self, DragTarget, LinearFit};
 use crate::mission::save;
 
@@ -149,9 +149,6 @@ fn text(r: &FitReport, names: &[(&str, &str)]) -> String {
             row.x, row.y, row.fitted, row.residual
         ));
     }
-    if let Some(w) = &r.written {
-        out.push_str(&format!("\nWrote        {w}\n"));
-    }
     out
 }
 
@@ -176,6 +173,7 @@ fn write_mission(args: &FitArgs, out: &Path, edits: &[save::Edit]) -> Result<Str
     let shown = out.display().to_string();
     let text =
         save::apply(&source.text, edits, &shown).map_err(|e| CliError::Usage(e.to_string()))?;
+    let text = super::output::mission_for(&text, &source, out);
     crate::load::parse(&text, &shown).map_err(|e| {
         CliError::Usage(format!(
             "the fitted coefficients do not make a valid mission: {e}"
@@ -208,7 +206,9 @@ fn finish(
         }
         Format::Csv => csv_rows(&r).map_err(|e| CliError::Output(e.to_string()))?,
     };
-    print(&text_out);
+    // With `--write -` the mission is the standard output: the summary goes to standard error.
+    let to_stderr = args.write.as_deref().is_some_and(crate::fsutil::is_stdout);
+    super::output::summary(&text_out, to_stderr);
     Ok(ExitCode::from(EXIT_OK))
 }
 

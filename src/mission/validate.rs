@@ -186,6 +186,7 @@ pub fn mission(m: &Mission) -> Result<(), FieldError> {
             ),
         ));
     }
+    printable_names(m)?;
     if m.name.trim().is_empty() {
         return Err(err("name", "\"\"", "must not be empty"));
     }
@@ -451,6 +452,7 @@ pub fn deck_tables(m: &Mission) -> Result<(), FieldError> {
         return Ok(());
     }
     super::budget::check(&m.components)?;
+    unique_names(m)?;
     if let Some(f) = m.limits.depth_rating_safety_factor {
         range(
             "limits.depth_rating_safety_factor",
@@ -520,4 +522,95 @@ pub fn design_in_mission(prefix: &str, m: &Mission, d: &Design) -> Result<(), Fi
             ),
         ))
     }
+}
+/// The first repeat in `labels`: its index and the index of the entry it repeats.
+fn repeated<'a>(labels: impl Iterator<Item = &'a str>) -> Option<(usize, usize)> {
+    let mut seen: std::collections::HashMap<&str, usize> = std::collections::HashMap::new();
+    for (i, label) in labels.enumerate() {
+        if let Some(&first) = seen.get(label) {
+            return Some((i, first));
+        }
+        seen.insert(label, i);
+    }
+    None
+}
+
+/// Refuses two components, two weights or two plates of one name: their loading lines and
+/// messages could not be told apart. An unnamed weight or plate goes by its label
+/// (`25 kg weight`), so two unnamed kinds of one size are a repeat too.
+fn unique_names(m: &Mission) -> Result<(), FieldError> {
+    let names: Vec<String> = m
+        .components
+        .iter()
+        .map(|c| c.name.trim().to_string())
+        .collect();
+    if let Some((i, first)) = repeated(names.iter().map(String::as_str)) {
+        return Err(err(
+            &format!("component[{i}].name"),
+            crate::input::echo(&names[i]),
+            format!("component[{first}] has this name already: give each component its own name"),
+        ));
+    }
+    let Some(inv) = &m.inventory else {
+        return Ok(());
+    };
+    let weights: Vec<String> = inv.weights.iter().map(|w| w.label()).collect();
+    if let Some((i, first)) = repeated(weights.iter().map(String::as_str)) {
+        return Err(err(
+            &format!("inventory.weight[{i}].name"),
+            crate::input::echo(&weights[i]),
+            format!(
+                "inventory.weight[{first}] is {} already: list each kind once (add up the counts) \
+                 or name them apart",
+                crate::input::echo(&weights[first])
+            ),
+        ));
+    }
+    let plates: Vec<String> = inv.plates.iter().map(|p| p.label()).collect();
+    if let Some((i, first)) = repeated(plates.iter().map(String::as_str)) {
+        return Err(err(
+            &format!("inventory.plate[{i}].name"),
+            crate::input::echo(&plates[i]),
+            format!(
+                "inventory.plate[{first}] is {} already: list each kind once (add up the counts) \
+                 or name them apart",
+                crate::input::echo(&plates[first])
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Refuses a name holding control characters (an escape sequence, a bell): names are shown
+/// in every output, the planner and the sheet, where such bytes would drive the terminal.
+fn printable_names(m: &Mission) -> Result<(), FieldError> {
+    let mut names: Vec<(String, &str)> = vec![
+        ("name".to_string(), m.name.as_str()),
+        ("site.name".to_string(), m.site.name.as_str()),
+    ];
+    for (i, c) in m.components.iter().enumerate() {
+        names.push((format!("component[{i}].name"), c.name.as_str()));
+    }
+    if let Some(inv) = &m.inventory {
+        for (i, w) in inv.weights.iter().enumerate() {
+            if let Some(n) = &w.name {
+                names.push((format!("inventory.weight[{i}].name"), n.as_str()));
+            }
+        }
+        for (i, p) in inv.plates.iter().enumerate() {
+            if let Some(n) = &p.name {
+                names.push((format!("inventory.plate[{i}].name"), n.as_str()));
+            }
+        }
+    }
+    for (key, name) in names {
+        if name.chars().any(char::is_control) {
+            return Err(err(
+                &key,
+                crate::input::echo(name),
+                "must be printable text (no control characters)",
+            ));
+        }
+    }
+    Ok(())
 }
