@@ -340,3 +340,22 @@ fn a_cast_mission_calibrates_and_its_calibrated_copy_loads_back() {
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("CTD cast north-pacific-small.cnv"), "{out}");
 }
+
+#[test]
+fn ctd_warns_on_stderr_when_a_label_contradicts_a_column_name() {
+    let text = std::fs::read_to_string(fixture("variant-psi-t190C-c1mScm.cnv")).expect("fixture");
+    let text = text.replace(
+        "= prDE: Pressure, Digiquartz [psi]",
+        "= prDE: Pressure, Strain Gauge [db]",
+    );
+    let dir = tempfile::tempdir().expect("temp dir");
+    let cast = dir.path().join("prDE-db.cnv");
+    std::fs::write(&cast, text).expect("write");
+    let (code, out, err) = run(&["ctd", s(&cast)]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.starts_with("lander: warning: ") && err.contains("prDE") && err.contains("[db]"),
+        "{err}"
+    );
+    assert!(!out.contains("warning"), "{out}");
+}

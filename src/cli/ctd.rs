@@ -272,7 +272,7 @@ pub fn run(a: &CtdArgs) -> Result<ExitCode, CliError> {
     }
     let r = read(&a.file, &options).map_err(CliError::Usage)?;
     for w in &r.cast.warnings {
-        eprintln!("lander: warning: {}: {w}", r.name);
+        crate::messages::warning(format!("{}: {w}", r.name));
     }
     if let Some(out) = &a.write {
         write_mission(a, &r, out)?;
