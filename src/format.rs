@@ -39,8 +39,51 @@ pub fn since_drop(t_s: f64) -> String {
     }
 }
 
+/// The width, in characters, every line of the text output keeps to: an 80-column terminal.
+pub const TEXT_WIDTH: usize = 80;
+
+/// `text` broken at spaces into lines of at most `width` characters (counted as chars), the
+/// first starting with `indent`, the others with `indent` and two more spaces. A word longer
+/// than a line (a long path) stays whole on its own line. A non-breaking space (`\u{a0}`, as
+/// in `5133\u{a0}m`) keeps a number with its unit and prints as a plain space.
+pub fn wrap(text: &str, indent: &str, width: usize) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut line = indent.to_string();
+    let mut empty = true;
+    let cont = format!("{indent}  ");
+    for word in text.split(' ').filter(|w| !w.is_empty()) {
+        if !empty && line.chars().count() + 1 + word.chars().count() > width {
+            out.push(std::mem::replace(&mut line, cont.clone()));
+            empty = true;
+        }
+        if !empty {
+            line.push(' ');
+        }
+        line.push_str(word);
+        empty = false;
+    }
+    out.push(line);
+    out.into_iter().map(|l| l.replace('\u{a0}', " ")).collect()
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn wrap_keeps_to_the_width_and_every_word() {
+        let text = "verdict from the mission's model; calibrated model: NOT READY (subsidence fails): the verdict would differ";
+        let lines = super::wrap(text, "  ", 80);
+        assert!(lines.len() > 1);
+        assert!(lines.iter().all(|l| l.chars().count() <= 80), "{lines:?}");
+        assert!(lines[1].starts_with("    ") && !lines[1].starts_with("     "));
+        let words: Vec<&str> = lines.iter().flat_map(|l| l.split_whitespace()).collect();
+        assert_eq!(words, text.split_whitespace().collect::<Vec<_>>());
+        assert_eq!(super::wrap("short", "", 80), vec!["short".to_string()]);
+        assert_eq!(
+            super::wrap("depth 5133\u{a0}m", "", 12),
+            vec!["depth".to_string(), "  5133 m".to_string()]
+        );
+    }
+
     use super::*;
 
     #[test]

@@ -67,13 +67,29 @@ fn check_shows_the_calibrated_column_and_whether_the_verdict_would_differ() {
         "0.83",
     ]);
     assert_eq!(code, 0, "{err}");
+    // The lines wrap at 80 columns: compare the words.
+    let words = out.split_whitespace().collect::<Vec<_>>().join(" ");
     assert!(
-        out.contains("│ calibrated to sea-trial-2021.csv, drag scale 0.4507"),
+        words.contains(
+            "mission's model (gives the verdict); under each check, the model calibrated to \
+             sea-trial-2021.csv, drag scale 0.4507"
+        ),
+        "{out}"
+    );
+    let subsidence = out
+        .lines()
+        .position(|l| l.contains("PASS  subsidence"))
+        .expect("subsidence line");
+    let calibrated = out.lines().nth(subsidence + 1).unwrap_or("");
+    assert!(
+        calibrated.starts_with("    calibrated ✗")
+            && calibrated.contains("61.6 mm")
+            && calibrated.ends_with("margin -16.6 mm"),
         "{out}"
     );
     assert!(out.contains("READY: all 3 checks pass"), "{out}");
     assert!(
-        out.contains(
+        words.contains(
             "verdict from the mission's model; calibrated model: NOT READY (subsidence fails): \
              the verdict would differ"
         ),
@@ -125,8 +141,14 @@ fn simulate_puts_the_calibrated_prediction_beside_the_mission_s() {
     let (code, out, _) = run(&["simulate"]);
     assert_eq!(code, 0);
     assert!(
-        out.contains(
-            "Prediction                mission's model     calibrated to sea-trial-2021.csv, drag scale 0.4507"
+        out.contains("Prediction                mission's model     calibrated\n"),
+        "{out}"
+    );
+    let words = out.split_whitespace().collect::<Vec<_>>().join(" ");
+    assert!(
+        words.contains(
+            "Beside the mission's model: the model calibrated to sea-trial-2021.csv, drag scale \
+             0.4507, for the log's dive: 5 spheres, ballast 392.0 kg, plate 0.96 m², 5133 m"
         ),
         "{out}"
     );
@@ -157,15 +179,14 @@ fn simulate_puts_the_calibrated_prediction_beside_the_mission_s() {
 fn a_floating_design_says_it_will_not_sink() {
     let (code, out, _) = run(&["check", "--spheres", "6", "--ballast", "200"]);
     assert_eq!(code, 1);
-    let line = out
-        .lines()
-        .find(|l| l.contains("net weight in water"))
+    let lines: Vec<&str> = out.lines().collect();
+    let at = lines
+        .iter()
+        .position(|l| l.contains("net weight in water"))
         .expect("sinks line");
-    assert!(line.contains("✗ FAIL"), "{line}");
-    assert!(
-        line.contains("margin -110.7 kg: it floats: it will not sink"),
-        "{line}"
-    );
+    assert!(lines[at].contains("✗ FAIL"), "{out}");
+    assert!(lines[at].ends_with("margin -110.7 kg"), "{out}");
+    assert_eq!(lines[at + 1].trim(), "it floats: it will not sink", "{out}");
 }
 
 #[test]
@@ -350,5 +371,41 @@ fn the_sheet_chapter_s_two_column_table_is_what_report_prints() {
             page.contains(row),
             "the chapter shows `{row}`; the sheet:\n{page}"
         );
+    }
+}
+
+#[test]
+fn check_and_simulate_fit_an_80_column_terminal() {
+    let cases: [&[&str]; 7] = [
+        &["check"],
+        &[
+            "check",
+            "--spheres",
+            "4",
+            "--ballast",
+            "510",
+            "--plate",
+            "0.83",
+        ],
+        &["check", "missions/western-pacific-2021-deck.toml"],
+        &["check", "--spheres", "6", "--ballast", "200"],
+        &["simulate"],
+        &["simulate", "missions/western-pacific-2021-deck.toml"],
+        &["simulate", "missions/western-pacific-2021-seawater.toml"],
+    ];
+    for args in cases {
+        let (code, out, err) = run(args);
+        assert!(code == 0 || code == 1, "{args:?}: exit {code}: {err}");
+        // The calibrated model is shown in these: it must be in the narrow layout too.
+        if args != ["check", "--spheres", "6", "--ballast", "200"] {
+            assert!(out.contains("calibrated ✓"), "{args:?}:\n{out}");
+        }
+        for line in out.lines() {
+            assert!(
+                line.chars().count() <= 80,
+                "{args:?}: a line of {} characters:\n{line}\n{out}",
+                line.chars().count()
+            );
+        }
     }
 }

@@ -61,23 +61,28 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
     crate::messages::warnings(&warnings);
     let text = match args.format {
         Format::Text => {
-            let mut s = format!(
-                "{}: {} spheres, ballast {:.1} kg, plate {:.2} m², depth {:.0} m\n",
+            let head = format!(
+                "{}: {} spheres, ballast {:.1}\u{a0}kg, plate {:.2}\u{a0}m², depth\u{a0}{:.0}\u{a0}m",
                 r.mission.name,
                 r.design.spheres,
                 r.design.ballast_kg,
                 r.design.plate_area_m2,
                 r.depth_m
             );
+            let mut s = String::new();
+            for l in crate::format::wrap(&head, "", crate::format::TEXT_WIDTH) {
+                s.push_str(&l);
+                s.push('\n');
+            }
             for l in output::check_lines_beside(&rows, calibrated.as_ref()) {
                 s.push_str(&format!("  {l}\n"));
             }
             s.push_str(&output::summary_line(&rows));
             s.push('\n');
             if let Some(c) = &calibrated {
-                s.push_str(&format!("  {}\n", c.verdict_line()));
-                if let Some(l) = c.shipped_line() {
-                    s.push_str(&format!("  {l}\n"));
+                for l in c.footer_lines() {
+                    s.push_str(&l);
+                    s.push('\n');
                 }
             }
             if let Some(d) = &deck {

@@ -130,18 +130,27 @@ impl CalibratedColumn {
         })
     }
 
-    /// The calibrated cell of a check line: `✓ 1.65 h  +1.35`.
-    fn cell(&self, name: &str) -> String {
-        let Some(c) = self.checks.iter().find(|c| c.name == name) else {
-            return String::new();
-        };
+    /// The calibrated model's line under a check line `mission_line`, its value and margin
+    /// in the mission line's columns: `calibrated ✓           1.65 h            margin +1.35 h`.
+    fn calibrated_line(&self, name: &str, mission_line: &str) -> Option<String> {
+        let c = self.checks.iter().find(|c| c.name == name)?;
         let decimals = if c.name == "descent_time" { 2 } else { 1 };
-        format!(
-            "{} {}  margin {}",
-            if c.pass { "✓" } else { "✗" },
+        let mark = format!("  calibrated {} ", if c.pass { "✓" } else { "✗" });
+        let head = format!(
+            "{mark}{:>w$}",
             opt(c.value, decimals, c.unit),
-            signed(c.margin, decimals)
-        )
+            w = CHECK_VALUE_END.saturating_sub(mark.chars().count())
+        );
+        let margin_col = mission_line
+            .find("margin")
+            .map_or(0, |b| mission_line[..b].chars().count());
+        let gap = margin_col.saturating_sub(head.chars().count()).max(1);
+        Some(format!(
+            "{head}{}margin {} {}",
+            " ".repeat(gap),
+            signed(c.margin, decimals),
+            c.unit
+        ))
     }
 
     /// The verdict sentence after the summary line: the verdict is the mission's model's, and
@@ -172,6 +181,17 @@ impl CalibratedColumn {
     pub fn shipped_line(&self) -> Option<String> {
         self.shipped_mission
             .map(|p| format!("calibrated mission shipped with lander: {p}"))
+    }
+
+    /// The lines after the summary line, indented and wrapped to [`TEXT_WIDTH`]: the
+    /// [verdict sentence](Self::verdict_line) and, when one is shipped, the
+    /// [calibrated mission](Self::shipped_line).
+    pub fn footer_lines(&self) -> Vec<String> {
+        let mut out = wrap(&self.verdict_line(), "  ", TEXT_WIDTH);
+        if let Some(l) = self.shipped_line() {
+            out.extend(wrap(&l, "  ", TEXT_WIDTH));
+        }
+        out
     }
 }
 
@@ -399,65 +419,75 @@ fn report(
     }
 }
 
-use crate::format::{signed, with_unit as opt};
+use crate::format::{TEXT_WIDTH, signed, with_unit as opt, wrap};
 
-/// The check lines, one per check, e.g. `✓ PASS  descent time   2.46 h <= 3.00 h   margin +0.54 h`;
-/// with a calibrated column, a heading line first and the calibrated model's cell on each.
+/// The column, in characters, where a check line's value ends (`✓ PASS  descent time ... 2.46 h`).
+const CHECK_VALUE_END: usize = 39;
+
+/// The check lines, each check's line followed by its calibrated model's line, e.g.
+/// `✓ PASS  descent time   2.46 h <= 3.00 h   margin +0.54 h` and
+/// `  calibrated ✓         1.65 h             margin +1.35 h`; with a calibrated column, heading
+/// lines first saying which model gives the verdict and which is the calibrated one. The
+/// lines, with the two spaces the callers put before each, keep to [`TEXT_WIDTH`].
 pub fn check_lines_beside(
     checks: &[CheckRow],
     calibrated: Option<&CalibratedColumn>,
 ) -> Vec<String> {
-    let lines = check_lines(checks);
     let Some(cal) = calibrated else {
-        return lines;
+        return check_lines(checks);
     };
-    let width = lines.iter().map(|l| l.chars().count()).max().unwrap_or(0);
-    let pad = |l: &str| format!("{l}{}", " ".repeat(width - l.chars().count()));
-    let mut out = vec![format!(
-        "{}  │ {}",
-        pad("mission's model (gives the verdict)"),
-        cal.label
-    )];
-    out.extend(
-        checks
-            .iter()
-            .zip(&lines)
-            .map(|(c, l)| format!("{}  │ {}", pad(l), cal.cell(c.name))),
+    let mut out = wrap(
+        &format!(
+            "mission's model (gives the verdict); under each check, the model {}",
+            cal.label
+        ),
+        "",
+        TEXT_WIDTH - 2,
     );
+    for c in checks {
+        let line = check_line(c);
+        let cal_line = cal.calibrated_line(c.name, &line);
+        out.push(line);
+        out.extend(floats_line(c));
+        out.extend(cal_line);
+    }
     out
 }
 
 /// The check lines, one per check, e.g. `✓ PASS  descent time   2.46 h <= 3.00 h   margin +0.54 h`.
-/// A design that floats says so in words.
+/// A design that floats says so in words, on a line of its own under its check.
 pub fn check_lines(checks: &[CheckRow]) -> Vec<String> {
     checks
         .iter()
-        .map(|c| {
-            let (mark, word) = if c.pass {
-                ("✓", "PASS")
-            } else {
-                ("✗", "FAIL")
-            };
-            let decimals = if c.name == "descent_time" { 2 } else { 1 };
-            let (label, relation) = match c.name {
-                "sinks" => ("net weight in water", ">"),
-                "descent_time" => ("descent time", "<="),
-                _ => ("subsidence", "<="),
-            };
-            let line = format!(
-                "{mark} {word}  {label:<20} {:>10} {relation} {:<8} margin {} {}",
-                opt(c.value, decimals, c.unit),
-                format!("{:.decimals$} {}", c.limit, c.unit),
-                signed(c.margin, decimals),
-                c.unit
-            );
-            if c.name == "sinks" && !c.pass {
-                format!("{line}: {}", floats_words(c.value))
-            } else {
-                line
-            }
-        })
+        .flat_map(|c| std::iter::once(check_line(c)).chain(floats_line(c)))
         .collect()
+}
+
+/// One check's line: `✓ PASS  descent time   2.46 h <= 3.00 h   margin +0.54 h`.
+fn check_line(c: &CheckRow) -> String {
+    let (mark, word) = if c.pass {
+        ("✓", "PASS")
+    } else {
+        ("✗", "FAIL")
+    };
+    let decimals = if c.name == "descent_time" { 2 } else { 1 };
+    let (label, relation) = match c.name {
+        "sinks" => ("net weight in water", ">"),
+        "descent_time" => ("descent time", "<="),
+        _ => ("subsidence", "<="),
+    };
+    format!(
+        "{mark} {word}  {label:<20} {:>10} {relation} {:<8} margin {} {}",
+        opt(c.value, decimals, c.unit),
+        format!("{:.decimals$} {}", c.limit, c.unit),
+        signed(c.margin, decimals),
+        c.unit
+    )
+}
+
+/// Under a failed `sinks` check, the words for why: `        it floats: it will not sink`.
+fn floats_line(c: &CheckRow) -> Option<String> {
+    (c.name == "sinks" && !c.pass).then(|| format!("        {}", floats_words(c.value)))
 }
 
 /// What a failed sinks check means, in words: `it floats: it will not sink`.
@@ -485,7 +515,21 @@ pub fn text(r: &Report) -> String {
         out.push_str(&s);
         out.push('\n');
     };
-    line(format!("Mission   {} ({})", r.mission, r.mission_file));
+    // A long mission name or path goes on under itself, so that the lines keep to the width.
+    for (i, l) in wrap(
+        &format!("{} ({})", r.mission, r.mission_file),
+        "",
+        TEXT_WIDTH - 10,
+    )
+    .into_iter()
+    .enumerate()
+    {
+        line(format!(
+            "{:<10}{}",
+            if i == 0 { "Mission" } else { "" },
+            l.trim_start()
+        ));
+    }
     line(format!("Depth     {:.0} m", r.depth_m));
     line(format!(
         "Design    {} spheres, ballast {:.1} kg, plate {:.2} m²",
@@ -597,14 +641,24 @@ pub fn text(r: &Report) -> String {
         ) {
             rows.push((
                 "",
-                format!(
-                    "surfaces {d:.0} m from the landing, bearing {b:03.0}° ({dd:.0} m, {bd:03.0}° from the drop)"
-                ),
+                format!("surfaces {d:.0} m from the landing, bearing {b:03.0}°"),
             ));
+            rows.push(("", format!("({dd:.0} m, {bd:03.0}° from the drop)")));
         }
     }
+    // A value wider than the column goes on, under itself, on the next lines.
     for (label, value) in rows {
-        line(format!("{label:<26}{value}"));
+        if value.chars().count() <= TEXT_WIDTH - 26 {
+            line(format!("{label:<26}{value}"));
+            continue;
+        }
+        for (i, l) in wrap(&value, "", TEXT_WIDTH - 26).into_iter().enumerate() {
+            line(format!(
+                "{:<26}{}",
+                if i == 0 { label } else { "" },
+                l.trim_start()
+            ));
+        }
     }
     if let Some(c) = &r.calibrated {
         line(String::new());
@@ -619,9 +673,8 @@ pub fn text(r: &Report) -> String {
     }
     line(summary_line(&r.checks));
     if let Some(c) = &r.calibrated {
-        line(format!("  {}", c.verdict_line()));
-        if let Some(l) = c.shipped_line() {
-            line(format!("  {l}"));
+        for l in c.footer_lines() {
+            line(l);
         }
     }
     if let Some(deck) = &r.deck {
@@ -671,19 +724,23 @@ pub fn beside_table(r: &Report, c: &CalibratedColumn) -> Vec<String> {
             ),
         ),
     ];
-    let mut out = vec![format!(
+    let d = &c.log_dive;
+    let mut out = wrap(
+        &format!(
+            "Beside the mission's model: the model {}, for the log's dive: {} spheres, ballast {:.1}\u{a0}kg, plate {:.2}\u{a0}m², {:.0}\u{a0}m",
+            c.label, d.spheres, d.ballast_kg, d.plate_area_m2, d.depth_m
+        ),
+        "",
+        TEXT_WIDTH,
+    );
+    out.push(format!(
         "{:<26}{:<20}{}",
-        "Prediction", "mission's model", c.label
-    )];
+        "Prediction", "mission's model", "calibrated"
+    ));
     out.extend(
         rows.iter()
             .map(|(label, a, b)| format!("{label:<26}{a:<20}{b}")),
     );
-    let d = &c.log_dive;
-    out.push(format!(
-        "{:<26}(the log's dive: {} spheres, ballast {:.1} kg, plate {:.2} m², {:.0} m)",
-        "", d.spheres, d.ballast_kg, d.plate_area_m2, d.depth_m
-    ));
     out
 }
 

@@ -144,7 +144,8 @@ pub fn design_deck(
 pub const PLACEHOLDER_NOTE: &str =
     "the site depth `lander migrate` wrote, not a rating: replace it from the data sheet";
 
-/// The deck checks as text lines, like the paper's (`✓ PASS ...  margin +x unit`).
+/// The deck checks as text lines, like the paper's (`✓ PASS ...  margin +x unit`); a line
+/// that would be wider than [`crate::format::TEXT_WIDTH`] has its figures on a second line.
 pub fn check_lines(d: &DesignDeck) -> Vec<String> {
     d.checks
         .iter()
@@ -161,10 +162,19 @@ pub fn check_lines(d: &DesignDeck) -> Vec<String> {
                 checks::DeckCheckKind::SurfaceLift => ">",
             };
             let d = if unit == "m" { 0 } else { 1 };
-            let line = format!(
-                "  {mark} {word}  {}  {:.d$} {unit} {rel} {:.d$} {unit}   margin {:+.d$} {unit}",
-                c.name, c.value, c.limit, c.margin
+            let head = format!("  {mark} {word}  {}", c.name);
+            let figures = format!(
+                "{:.d$} {unit} {rel} {:.d$} {unit}   margin {:+.d$} {unit}",
+                c.value, c.limit, c.margin
             );
+            // A long component name puts the figures on their own line under it, so that
+            // every line keeps to an 80-column terminal.
+            let line =
+                if head.chars().count() + 2 + figures.chars().count() > crate::format::TEXT_WIDTH {
+                    format!("{head}\n          {figures}")
+                } else {
+                    format!("{head}  {figures}")
+                };
             if c.placeholder {
                 format!("{line}\n      ({PLACEHOLDER_NOTE})")
             } else {
