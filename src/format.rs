@@ -79,7 +79,7 @@ mod tests {
         assert_eq!(words, text.split_whitespace().collect::<Vec<_>>());
         assert_eq!(super::wrap("short", "", 80), vec!["short".to_string()]);
         assert_eq!(
-            super::wrap("depth 5133\u{a0}m", "", 12),
+            super::wrap("depth 5133\u{a0}m", "", 10),
             vec!["depth".to_string(), "  5133 m".to_string()]
         );
     }

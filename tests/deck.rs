@@ -155,10 +155,13 @@ fn a_sphere_rated_6700_m_fails_at_7000_m_and_the_check_names_it() {
         "7000",
     ]);
     assert_eq!(code, 1);
-    let line = out
-        .lines()
-        .find(|l| l.contains("depth rating: glass sphere"))
+    // A long check name has its figures on the line under it (80 columns).
+    let lines: Vec<&str> = out.lines().collect();
+    let at = lines
+        .iter()
+        .position(|l| l.contains("depth rating: glass sphere"))
         .expect("the sphere's rating check");
+    let line = format!("{} {}", lines[at], lines.get(at + 1).unwrap_or(&""));
     assert!(line.contains("FAIL") && line.contains("6700 m"), "{line}");
     assert!(line.contains("margin -1000 m"), "{line}");
 }
