@@ -368,14 +368,34 @@ impl Space {
 /// Every distinct stack mass the `stock` of weights can make (the empty stack included), each
 /// with the combination of fewest pieces; `None` if there are more than [`MAX_STACKS`].
 pub fn stacks(inventory: &Inventory, stock: &Stock) -> Option<Vec<Stack>> {
-    // Keyed by mass in grams (the de-duplication), holding (pieces, counts, exact mass).
+    stacks_up_to(inventory, stock, f64::INFINITY)
+}
+
+/// Every distinct stack mass up to `max_kg` the `stock` of weights can make (the empty stack
+/// always), each with the combination of fewest pieces (then the fewest of the first kinds);
+/// `None` if there are more than [`MAX_STACKS`].
+///
+/// A bounded knapsack over masses, one weight kind after the other: the partial sums are keyed
+/// by their mass in grams (the de-duplication) and a partial sum over `max_kg` is dropped, as
+/// adding whole weights (all heavier than 0 kg) only makes it heavier. The work is at most
+/// (distinct masses up to `max_kg`) × (pieces of one kind that fit under `max_kg`) per kind, so
+/// it follows the ballast range and the number of kinds, not the count of each kind. Below the
+/// bound the result is exactly the unbounded enumeration's.
+pub fn stacks_up_to(inventory: &Inventory, stock: &Stock, max_kg: f64) -> Option<Vec<Stack>> {
+    // Keyed by mass in grams, holding (pieces, counts, exact mass). A key above `limit_g`
+    // cannot be merged with one at or below the bound, so dropping it changes nothing there.
+    let limit_g = if max_kg.is_finite() {
+        (max_kg.max(0.0) * 1000.0).ceil() as i64 + 1
+    } else {
+        i64::MAX
+    };
     let kinds = inventory.weights.len().min(stock.weights.len());
     let mut sums: BTreeMap<i64, (u32, Vec<u32>, f64)> = BTreeMap::new();
     sums.insert(0, (0, vec![0; kinds], 0.0));
     for i in 0..kinds {
         let mass = inventory.weights[i].mass_kg;
         let have = stock.weights[i];
-        if have == 0 {
+        if have == 0 || mass <= 0.0 {
             continue;
         }
         let mut next = BTreeMap::new();
@@ -383,6 +403,9 @@ pub fn stacks(inventory: &Inventory, stock: &Stock) -> Option<Vec<Stack>> {
             for k in 0..=have {
                 let total = kg + f64::from(k) * mass;
                 let grams = (total * 1000.0).round() as i64;
+                if grams > limit_g {
+                    break;
+                }
                 let mut c = counts.clone();
                 c[i] = k;
                 let candidate = (pieces + k, c, total);
@@ -401,9 +424,19 @@ pub fn stacks(inventory: &Inventory, stock: &Stock) -> Option<Vec<Stack>> {
     }
     Some(
         sums.into_values()
+            .filter(|(_, _, kg)| *kg <= max_kg || *kg == 0.0)
             .map(|(_, counts, mass_kg)| Stack { mass_kg, counts })
             .collect(),
     )
+}
+
+/// The mass of every weight in `stock`, kg.
+pub fn weights_total_kg(inventory: &Inventory, stock: &Stock) -> f64 {
+    inventory
+        .weights
+        .iter()
+        .zip(&stock.weights)
+        .fold(0.0, |acc, (w, &n)| acc + f64::from(n) * w.mass_kg)
 }
 
 /// The buildable space of `stock` inside `search`, or what is missing when it is empty.
@@ -443,7 +476,13 @@ pub fn space(
             }
         )));
     }
-    let Some(stacks) = stacks(inventory, stock) else {
+    // Only stacks that fit on the lightest plate under the ballast ceiling can be loaded.
+    let lightest_plate = plates
+        .iter()
+        .map(|&p| inventory.plates[p].mass_kg)
+        .fold(f64::INFINITY, f64::min);
+    let Some(stacks) = stacks_up_to(inventory, stock, search.ballast_max_kg - lightest_plate)
+    else {
         return Ok(None);
     };
     let mut options = Vec::new();
@@ -456,11 +495,7 @@ pub fn space(
         }
     }
     if options.is_empty() {
-        let heaviest = stacks.last().map_or(0.0, |s| s.mass_kg);
-        let lightest_plate = plates
-            .iter()
-            .map(|&p| inventory.plates[p].mass_kg)
-            .fold(f64::INFINITY, f64::min);
+        let heaviest = weights_total_kg(inventory, stock);
         let heaviest_plate = plates
             .iter()
             .map(|&p| inventory.plates[p].mass_kg)
@@ -617,6 +652,168 @@ pub(crate) mod tests {
         assert_eq!(after.weights, vec![0, 6]);
         assert_eq!(after.plates, vec![2, 2, 0]);
         assert_eq!(l.take_from(&after), None);
+    }
+
+    /// The enumeration as it was before it was bounded: every stack mass of the whole stock.
+    fn stacks_unbounded(inventory: &Inventory, stock: &Stock) -> Vec<Stack> {
+        let kinds = inventory.weights.len();
+        let mut sums: BTreeMap<i64, (u32, Vec<u32>, f64)> = BTreeMap::new();
+        sums.insert(0, (0, vec![0; kinds], 0.0));
+        for i in 0..kinds {
+            let mass = inventory.weights[i].mass_kg;
+            let have = stock.weights[i];
+            if have == 0 {
+                continue;
+            }
+            let mut next = BTreeMap::new();
+            for (pieces, counts, kg) in sums.values() {
+                for k in 0..=have {
+                    let total = kg + f64::from(k) * mass;
+                    let grams = (total * 1000.0).round() as i64;
+                    let mut c = counts.clone();
+                    c[i] = k;
+                    let candidate = (pieces + k, c, total);
+                    match next.get(&grams) {
+                        Some((p, old, _)) if (*p, old) <= (candidate.0, &candidate.1) => {}
+                        _ => {
+                            next.insert(grams, candidate);
+                        }
+                    }
+                }
+            }
+            sums = next;
+        }
+        sums.into_values()
+            .map(|(_, counts, mass_kg)| Stack { mass_kg, counts })
+            .collect()
+    }
+
+    /// The designs of the space the unbounded way: every stack on every eligible plate,
+    /// filtered by the search space, in the space's order.
+    fn designs_unbounded(inv: &Inventory, stock: &Stock, s: &SearchSpace) -> Vec<Buildable> {
+        let all = stacks_unbounded(inv, stock);
+        let mut options = Vec::new();
+        for (i, st) in all.iter().enumerate() {
+            for (p, plate) in inv.plates.iter().enumerate() {
+                let ballast = plate.mass_kg + st.mass_kg;
+                if stock.plates[p] > 0
+                    && (s.plate_area_min_m2..=s.plate_area_max_m2).contains(&plate.area_m2)
+                    && (s.ballast_min_kg..=s.ballast_max_kg).contains(&ballast)
+                {
+                    options.push((p, i, ballast));
+                }
+            }
+        }
+        options.sort_by(|a, b| {
+            a.2.total_cmp(&b.2)
+                .then(inv.plates[a.0].area_m2.total_cmp(&inv.plates[b.0].area_m2))
+        });
+        let spheres: Vec<u32> = (s.spheres_min..=s.spheres_max.min(stock.spheres)).collect();
+        let (all, options) = (&all, &options);
+        spheres
+            .iter()
+            .flat_map(|&n| {
+                options.iter().map(move |&(p, i, ballast)| Buildable {
+                    design: Design {
+                        spheres: n,
+                        ballast_kg: ballast,
+                        plate_area_m2: inv.plates[p].area_m2,
+                    },
+                    loading: Loading {
+                        spheres: n,
+                        plate: p,
+                        weights: all[i].counts.clone(),
+                    },
+                })
+            })
+            .collect()
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+        /// Bounding the enumeration by the ballast range changes no buildable design, no
+        /// loading and no stack mass below the bound.
+        #[test]
+        fn bounded_enumeration_equals_the_unbounded_one(
+            weights in proptest::collection::vec((1u32..=6000, 0i64..=12), 0..=3),
+            plates in proptest::collection::vec((0u32..=8, 0u32..=1200, 0i64..=2), 1..=3),
+            spheres in 3i64..=7,
+            bound in 0u32..=800,
+        ) {
+            let inv = Inventory {
+                spheres,
+                weights: weights
+                    .iter()
+                    .map(|&(g, count)| WeightKind {
+                        name: None,
+                        // A quarter-kilogram grid with odd grams mixed in.
+                        mass_kg: f64::from(g) / 200.0 + if g % 7 == 0 { 0.013 } else { 0.0 },
+                        count,
+                    })
+                    .collect(),
+                plates: plates
+                    .iter()
+                    .map(|&(a, kg, count)| PlateKind {
+                        name: None,
+                        area_m2: 0.75 + 0.06 * f64::from(a),
+                        mass_kg: f64::from(kg) / 10.0,
+                        count,
+                    })
+                    .collect(),
+                weights_recovered: false,
+            };
+            let stock = inv.check().unwrap();
+            let max_kg = f64::from(bound) / 2.0;
+            let all = stacks_unbounded(&inv, &stock);
+            let below: Vec<Stack> = all.iter().filter(|s| s.mass_kg <= max_kg).cloned().collect();
+            proptest::prop_assert_eq!(stacks_up_to(&inv, &stock, max_kg).unwrap(), below);
+            proptest::prop_assert_eq!(stacks(&inv, &stock).unwrap(), all);
+            let s = search();
+            let old = designs_unbounded(&inv, &stock, &s);
+            match space(&inv, &stock, &s) {
+                Ok(Some(sp)) => {
+                    let new: Vec<Buildable> = sp.designs().collect();
+                    proptest::prop_assert_eq!(new, old);
+                }
+                Ok(None) => proptest::prop_assert!(false, "space too large"),
+                Err(_) => proptest::prop_assert!(old.is_empty()),
+            }
+        }
+    }
+
+    #[test]
+    fn the_space_of_the_largest_counts_is_the_space_of_what_fits_the_ballast_range() {
+        let mut inv = example();
+        for w in &mut inv.weights {
+            w.count = MAX_PIECES;
+        }
+        inv.weights.push(WeightKind {
+            name: None,
+            mass_kg: 1.0,
+            count: MAX_PIECES,
+        });
+        inv.weights.push(WeightKind {
+            name: None,
+            mass_kg: 2.5,
+            count: MAX_PIECES,
+        });
+        let stock = inv.check().unwrap();
+        let sp = space(&inv, &stock, &search()).unwrap().unwrap();
+        // Every half kilogram from 0 to 580 - 60 kg (the lightest plate) but 0.5 and 1.5 kg,
+        // each once.
+        assert_eq!(sp.stacks.len(), 1041 - 2);
+        assert_eq!(sp.stacks.last().unwrap().mass_kg, 520.0);
+        // As many as the ballast range needs, not as the stock holds: 100 kg as 4 × 25 kg.
+        let hundred = sp.stacks.iter().find(|s| s.mass_kg == 100.0).unwrap();
+        assert_eq!(hundred.counts, vec![4, 0, 0, 0]);
+        let e = {
+            let mut few = example();
+            few.weights[0].count = 2;
+            space(&few, &few.check().unwrap(), &search()).unwrap_err()
+        };
+        // 90 kg plate + 2 × 25 + 6 × 5 kg = 170 kg: 200 kg short of 370 kg.
+        assert!(e.to_string().contains("is 170 kg"), "{e}");
+        assert!(e.to_string().contains("200 kg short"), "{e}");
     }
 
     #[test]
