@@ -50,6 +50,7 @@ fn bench(c: &mut Criterion) {
         samples: 10_000,
         seed: 1,
         threads: 0,
+        start_unix_s: None,
     };
     let mut huge = inv.clone();
     for w in &mut huge.weights {

@@ -237,7 +237,8 @@ fn the_stock_runs_out_and_the_first_station_it_cannot_load_is_named() {
         &deck_text().replacen("count = 80", "count = 50", 1),
     );
     let (code, out, err) = run(&["cruise", STATIONS, &mission, "--monte-carlo", "0"]);
-    assert_eq!(code, 0, "{err}");
+    // A station it cannot plan: exit 1, as `check` for a failed check.
+    assert_eq!(code, 1, "{err}");
     let warn = out
         .lines()
         .find(|l| l.starts_with("warning: the deck cannot load station"))

@@ -1,4 +1,5 @@
-//! `lander cruise`: plan a list of stations with what is on deck (issue 12).
+//! `lander cruise`: plan a list of stations with what is on deck, with the ship's time between
+//! them, what to bring when the deck cannot load them all, and what the dives so far teach.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -6,7 +7,7 @@ use std::process::ExitCode;
 use clap::Args;
 
 use super::args::Format;
-use super::{CliError, EXIT_OK, print};
+use super::{CliError, EXIT_CHECK_FAILED, EXIT_OK, print};
 use crate::deck::{self, cruise, render, stations};
 use crate::fsutil::write_atomic;
 use crate::mission;
@@ -37,6 +38,48 @@ pub struct CruiseArgs {
     /// Seed of the Monte Carlo.
     #[arg(long, value_name = "S", default_value_t = 1)]
     pub seed: u64,
+    /// Start of the ship's clock at the first station, UTC `YYYY-MM-DDTHH:MM` (years
+    /// 1970-2200); the drops are then also given as UTC times.
+    #[arg(long, value_name = "TIME")]
+    pub start: Option<String>,
+    /// Folder of dive logs named after their station (`ST00.csv`, the CSV `lander live
+    /// --record` writes, with its `# dive:` line): the stations dived so far are calibrated on
+    /// and the rest planned with what they teach.
+    #[arg(long, value_name = "DIR")]
+    pub dives: Option<PathBuf>,
+}
+
+/// Most dive logs read from `--dives` (one per station at most).
+const MAX_DIVE_LOGS: usize = stations::MAX_STATIONS;
+
+/// The dive log of each station found in `dir` (`<station name>.csv`), by station index.
+fn read_dives(
+    dir: &std::path::Path,
+    list: &[stations::Station],
+) -> Result<Vec<Option<crate::divelog::DiveLog>>, CliError> {
+    let shown = dir.display();
+    if !dir.is_dir() {
+        return Err(CliError::Usage(format!(
+            "--dives {shown}: not a folder (give the folder holding the dive logs, named after their station, e.g. ST00.csv)"
+        )));
+    }
+    let mut out = Vec::with_capacity(list.len().min(MAX_DIVE_LOGS));
+    for s in list.iter().take(MAX_DIVE_LOGS) {
+        let path = dir.join(format!("{}.csv", s.name));
+        if !path.is_file() {
+            out.push(None);
+            continue;
+        }
+        let name = path.display().to_string();
+        let bytes = crate::fsutil::read_limited(&path)
+            .map_err(|e| CliError::Usage(format!("{name}: {e}")))?;
+        let text = String::from_utf8(bytes)
+            .map_err(|_| CliError::Usage(format!("{name}: not UTF-8 text")))?;
+        let log =
+            crate::divelog::parse(&text, &name).map_err(|e| CliError::Usage(e.to_string()))?;
+        out.push(Some(log));
+    }
+    Ok(out)
 }
 
 fn read_text(path: &std::path::Path) -> Result<String, CliError> {
@@ -73,17 +116,32 @@ pub fn run(args: &CruiseArgs) -> Result<ExitCode, CliError> {
             deck::EMBEDDED_DECK_NAME.to_string(),
         ),
     };
+    let start_unix_s = match &args.start {
+        Some(text) => Some(cruise::parse_utc(text).ok_or_else(|| {
+            CliError::Usage(format!(
+                "--start = '{}': expected a UTC time YYYY-MM-DDTHH:MM (years 1970-2200)",
+                crate::input::echo(text)
+            ))
+        })?),
+        None => None,
+    };
+    let dives = match &args.dives {
+        Some(dir) => read_dives(dir, &list)?,
+        None => Vec::new(),
+    };
     let options = cruise::Options {
         samples: args.monte_carlo,
         seed: args.seed,
         threads: 0,
+        start_unix_s,
     };
-    let plan = cruise::plan_cruise(&m, &list, &options).map_err(|e| match e {
-        cruise::CruiseError::Mission(why) => CliError::Usage(format!("{mission_file}: {why}")),
-        station @ cruise::CruiseError::Station { .. } => {
-            CliError::Usage(format!("{file}:{station}"))
-        }
-    })?;
+    let plan =
+        cruise::plan_cruise_with_dives(&m, &list, &dives, &options).map_err(|e| match e {
+            cruise::CruiseError::Mission(why) => CliError::Usage(format!("{mission_file}: {why}")),
+            station @ cruise::CruiseError::Station { .. } => {
+                CliError::Usage(format!("{file}:{station}"))
+            }
+        })?;
     let inventory = m.inventory.clone().unwrap_or(deck::inventory::Inventory {
         spheres: 0,
         weights: Vec::new(),
@@ -127,7 +185,12 @@ pub fn run(args: &CruiseArgs) -> Result<ExitCode, CliError> {
         write_atomic(out, render::html(&plan, &sheets).as_bytes()).map_err(CliError::Output)?;
     }
     print(&text);
-    Ok(ExitCode::from(EXIT_OK))
+    // Like `check`: 1 when a station has no design or its design fails a check.
+    Ok(ExitCode::from(if plan.all_planned {
+        EXIT_OK
+    } else {
+        EXIT_CHECK_FAILED
+    }))
 }
 
 /// Reads and plans a station list for the planner (no Monte Carlo): bad input as for `cruise`.
@@ -142,6 +205,7 @@ pub fn plan_for_tui(
         samples: 0,
         seed: 1,
         threads: 0,
+        start_unix_s: None,
     };
     cruise::plan_cruise(m, &list, &options).map_err(|e| match e {
         cruise::CruiseError::Mission(why) => CliError::Usage(format!("--stations: {why}")),

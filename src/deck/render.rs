@@ -69,10 +69,11 @@ pub fn text(c: &Cruise, inventory: &super::inventory::Inventory) -> String {
     let _ = writeln!(o);
     let _ = writeln!(
         o,
-        "{:<3} {:<12} {:>6} {:>3} {:>7} {:>5} {:>6} {:>6} {:>6} {:>7} {:>7}  {:<6} P(fail) largest",
+        "{:<3} {:<12} {:>6} {:>5} {:>3} {:>7} {:>5} {:>6} {:>6} {:>6} {:>7} {:>7}  {:<6} P(fail) largest",
         "#",
         "station",
         "depth",
+        "nm",
         "N",
         "ballast",
         "plate",
@@ -80,7 +81,7 @@ pub fn text(c: &Cruise, inventory: &super::inventory::Inventory) -> String {
         "bot h",
         "asc h",
         "surf h",
-        "at h",
+        "drop at",
         "checks"
     );
     for (i, s) in c.stations.iter().enumerate() {
@@ -100,10 +101,11 @@ pub fn text(c: &Cruise, inventory: &super::inventory::Inventory) -> String {
         };
         let _ = writeln!(
             o,
-            "{:<3} {:<12} {:>6.0} {:>3} {:>7} {:>5} {:>6} {:>6} {:>6} {:>7} {:>7}  {:<6} {}",
+            "{:<3} {:<12} {:>6.0} {:>5.1} {:>3} {:>7} {:>5} {:>6} {:>6} {:>6} {:>7} {:>7}  {:<6} {}",
             i + 1,
             s.name,
             s.depth_m,
+            s.transit_nm,
             n,
             b,
             a,
@@ -111,7 +113,7 @@ pub fn text(c: &Cruise, inventory: &super::inventory::Inventory) -> String {
             h(s.bottom_time_h),
             h(s.ascent_time_h),
             h(s.surfacing_time_h),
-            h(s.surfaced_at_h),
+            h(Some(s.drop_at_h)),
             checks,
             p_fail(s)
         );
@@ -148,8 +150,53 @@ pub fn text(c: &Cruise, inventory: &super::inventory::Inventory) -> String {
                 let _ = writeln!(o, "  ✗ {} fails", ch.kind.name());
             }
         }
-        if let Some(d) = s.drift_m {
-            let _ = writeln!(o, "  drift: surfaces {d:.0} m from the drop");
+        if s.design.is_some() {
+            let _ = writeln!(
+                o,
+                "  ship: {:.1} nm in {:.2} h, drop at {:.2} h{}, surfaces at {} h, leaves at {} h",
+                s.transit_nm,
+                s.transit_h,
+                s.drop_at_h,
+                s.drop_utc
+                    .as_ref()
+                    .map_or(String::new(), |u| format!(" ({u})")),
+                h(s.surfaced_at_h),
+                h(s.depart_at_h)
+            );
+        }
+        if let (Some(lat), Some(lon)) = (s.drop_latitude_deg, s.drop_longitude_deg) {
+            match s.landing_drift_m {
+                Some(d) => {
+                    let _ = writeln!(
+                        o,
+                        "  drop at {lat:.5}°N {lon:.5}°E: drifts {d:.0} m on the way down and lands on the station"
+                    );
+                }
+                None => {
+                    let _ = writeln!(o, "  drop at {lat:.5}°N {lon:.5}°E (no current profile)");
+                }
+            }
+        }
+        if let (Some(lat), Some(lon)) = (s.surface_latitude_deg, s.surface_longitude_deg) {
+            let _ = writeln!(
+                o,
+                "  surfaces at {lat:.5}°N {lon:.5}°E{}",
+                s.drift_m
+                    .map_or(String::new(), |d| format!(", {d:.0} m from the drop"))
+            );
+        }
+        if s.dived || !s.calibrated_from.is_empty() {
+            let _ = writeln!(
+                o,
+                "  {}drag scale {} ({})",
+                if s.dived { "dived; " } else { "" },
+                crate::mission::validate::fmt_value(s.drag_scale),
+                if s.calibrated_from.is_empty() {
+                    "the mission's: no dive before it".to_string()
+                } else {
+                    format!("calibrated on {}", s.calibrated_from.join(", "))
+                }
+            );
         }
         for w in &s.warnings {
             let _ = writeln!(o, "  warning: {w}");
@@ -189,19 +236,62 @@ pub fn text(c: &Cruise, inventory: &super::inventory::Inventory) -> String {
             c.stations[i].warnings.first().map_or("", String::as_str)
         );
     }
+    if !c.shortfall.is_empty() {
+        let _ = writeln!(o);
+        let _ = writeln!(
+            o,
+            "Shortfall: bring these besides the inventory to load every station{}",
+            if c.shortfall_verified {
+                ""
+            } else {
+                " (not confirmed: planning with them added still changed the loadings)"
+            }
+        );
+        for s in &c.shortfall {
+            let _ = writeln!(o, "  {:>5} × {}", s.count, s.item);
+        }
+    }
+    if !c.unloadable_with_any_stock.is_empty() {
+        let _ = writeln!(
+            o,
+            "warning: no amount of these pieces loads {}: no design of them passes every check there",
+            c.unloadable_with_any_stock.join(", ")
+        );
+    }
+    let transit_nm: f64 = c.stations.iter().map(|s| s.transit_nm).sum();
+    let transit_h: f64 = c.stations.iter().map(|s| s.transit_h).sum();
     match c.total_time_h {
         Some(t) => {
             let _ = writeln!(
                 o,
-                "Ship time, first drop to last surfacing: {t:.2} h (dives back to back, no transit)"
+                "Ship time, start{} to leaving the last station: {t:.2} h ({:.1} d): transit {transit_nm:.1} nm \
+                 in {transit_h:.2} h at {} kn, {} h on each station besides the dive",
+                c.start_utc
+                    .as_ref()
+                    .map_or(String::new(), |u| format!(" {u}")),
+                t / 24.0,
+                crate::mission::validate::fmt_value(c.speed_kn),
+                crate::mission::validate::fmt_value(c.station_overhead_h)
             );
         }
         None => {
             let _ = writeln!(
                 o,
-                "Ship time: not known (a station has no design or no planned bottom time)"
+                "Ship time: not known (a station's dive does not surface or has no planned bottom time)"
             );
         }
+    }
+    if !c.all_planned {
+        let n = c
+            .stations
+            .iter()
+            .filter(|s| s.design.is_none() || !s.all_checks_pass)
+            .count();
+        let _ = writeln!(
+            o,
+            "{n} of {} stations are not planned (no design, or a check fails)",
+            c.stations.len()
+        );
     }
     o
 }
@@ -221,9 +311,18 @@ pub fn csv(c: &Cruise) -> Result<String, csv::Error> {
         "bottom_time_h",
         "ascent_time_h",
         "surfacing_time_h",
+        "transit_nm",
+        "transit_h",
         "drop_at_h",
         "surfaced_at_h",
         "drift_m",
+        "landing_drift_m",
+        "drop_latitude",
+        "drop_longitude",
+        "surface_latitude",
+        "surface_longitude",
+        "drag_scale",
+        "calibrated_from",
         "all_checks_pass",
         "p_fail_sinks",
         "p_fail_descent_time",
@@ -252,9 +351,18 @@ pub fn csv(c: &Cruise) -> Result<String, csv::Error> {
             o(s.bottom_time_h),
             o(s.ascent_time_h),
             o(s.surfacing_time_h),
+            s.transit_nm.to_string(),
+            s.transit_h.to_string(),
             s.drop_at_h.to_string(),
             o(s.surfaced_at_h),
             o(s.drift_m),
+            o(s.landing_drift_m),
+            o(s.drop_latitude_deg),
+            o(s.drop_longitude_deg),
+            o(s.surface_latitude_deg),
+            o(s.surface_longitude_deg),
+            s.drag_scale.to_string(),
+            s.calibrated_from.join("; "),
             s.all_checks_pass.to_string(),
             o(f.map(|f| f.sinks)),
             o(f.map(|f| f.descent_time)),
@@ -270,13 +378,13 @@ pub fn csv(c: &Cruise) -> Result<String, csv::Error> {
     Ok(String::from_utf8_lossy(&bytes).into_owned())
 }
 
-/// The timeline as inline SVG: one bar per station (descent, bottom, ascent) on the ship's
-/// clock.
+/// The timeline as inline SVG: one bar per station on the ship's clock (transit, deployment,
+/// descent, bottom, ascent, recovery).
 pub fn timeline_svg(c: &Cruise) -> String {
     let total = c
         .stations
         .iter()
-        .filter_map(|s| s.surfaced_at_h.or(Some(s.drop_at_h)))
+        .filter_map(|s| s.depart_at_h.or(s.surfaced_at_h).or(Some(s.drop_at_h)))
         .fold(0.0_f64, f64::max)
         .max(1.0);
     let row = 22.0;
@@ -297,6 +405,22 @@ pub fn timeline_svg(c: &Cruise) -> String {
             escape_html(&s.name)
         );
         let t0 = s.drop_at_h;
+        let on_station = (s.design.is_some()).then_some(c.station_overhead_h / 2.0);
+        let mut t = s.arrive_at_h - s.transit_h;
+        for (dt, colour, what) in [
+            (Some(s.transit_h), "#cccccc", "transit"),
+            (on_station, "#44aa99", "deployment"),
+        ] {
+            if let Some(dt) = dt.filter(|&x| x > 0.0) {
+                let _ = writeln!(
+                    svg,
+                    "<rect x=\"{:.1}\" y=\"{y:.1}\" width=\"{:.1}\" height=\"16\" fill=\"{colour}\"><title>{what} {dt:.2} h</title></rect>",
+                    x(t),
+                    (x(t + dt) - x(t)).max(0.5)
+                );
+            }
+            t += dt.unwrap_or(0.0);
+        }
         let parts = [
             (s.descent_time_h, "#4477aa", "descent"),
             (
@@ -305,6 +429,11 @@ pub fn timeline_svg(c: &Cruise) -> String {
                 "bottom",
             ),
             (s.ascent_time_h, "#ee7733", "ascent"),
+            (
+                on_station.filter(|_| s.surfaced_at_h.is_some()),
+                "#44aa99",
+                "recovery",
+            ),
         ];
         let mut t = t0;
         for (dt, colour, what) in parts {
@@ -366,12 +495,12 @@ pub fn html(c: &Cruise, sheets: &[String]) -> String {
             "stay on the seabed"
         }
     );
-    o.push_str("<table>\n<tr><th>#</th><th>station</th><th>depth m</th><th>spheres</th><th>ballast kg</th><th>plate m²</th><th>descent h</th><th>bottom h</th><th>ascent h</th><th>drop at h</th><th>surfaced at h</th><th>checks</th><th>P(fail) largest</th></tr>\n");
+    o.push_str("<table>\n<tr><th>#</th><th>station</th><th>depth m</th><th>spheres</th><th>ballast kg</th><th>plate m²</th><th>descent h</th><th>bottom h</th><th>ascent h</th><th>transit nm</th><th>transit h</th><th>drop at h</th><th>surfaced at h</th><th>checks</th><th>P(fail) largest</th></tr>\n");
     for (i, s) in c.stations.iter().enumerate() {
         let d = s.design;
         let _ = writeln!(
             o,
-            "<tr><td>{}</td><td>{}</td><td>{:.0}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.2}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            "<tr><td>{}</td><td>{}</td><td>{:.0}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.1}</td><td>{:.2}</td><td>{:.2}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
             i + 1,
             escape_html(&s.name),
             s.depth_m,
@@ -381,6 +510,8 @@ pub fn html(c: &Cruise, sheets: &[String]) -> String {
             h(s.descent_time_h),
             h(s.bottom_time_h),
             h(s.ascent_time_h),
+            s.transit_nm,
+            s.transit_h,
             s.drop_at_h,
             h(s.surfaced_at_h),
             if d.is_none() {
@@ -393,7 +524,47 @@ pub fn html(c: &Cruise, sheets: &[String]) -> String {
             escape_html(&p_fail(s))
         );
     }
-    o.push_str("</table>\n<h2>Timeline (dives back to back)</h2>\n");
+    o.push_str("</table>\n<h2>Where to drop, where it surfaces</h2>\n<table>\n<tr><th>station</th><th>station position</th><th>drop at</th><th>drift down m</th><th>surfaces at</th><th>from the drop m</th><th>drag scale</th><th>learned from</th></tr>\n");
+    let pos = |lat: Option<f64>, lon: Option<f64>| match (lat, lon) {
+        (Some(a), Some(b)) => format!("{a:.5}°N {b:.5}°E"),
+        _ => "—".to_string(),
+    };
+    for s in &c.stations {
+        let _ = writeln!(
+            o,
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            escape_html(&s.name),
+            pos(Some(s.latitude_deg), Some(s.longitude_deg)),
+            pos(s.drop_latitude_deg, s.drop_longitude_deg),
+            s.landing_drift_m.map_or("—".into(), |d| format!("{d:.0}")),
+            pos(s.surface_latitude_deg, s.surface_longitude_deg),
+            s.drift_m.map_or("—".into(), |d| format!("{d:.0}")),
+            crate::mission::validate::fmt_value(s.drag_scale),
+            if s.calibrated_from.is_empty() {
+                "—".to_string()
+            } else {
+                escape_html(&s.calibrated_from.join(", "))
+            }
+        );
+    }
+    o.push_str("</table>\n");
+    if !c.shortfall.is_empty() {
+        o.push_str("<h2>Shortfall: bring these besides the inventory</h2>\n<ul>\n");
+        for s in &c.shortfall {
+            let _ = writeln!(o, "<li>{} × {}</li>", s.count, escape_html(&s.item));
+        }
+        o.push_str("</ul>\n");
+    }
+    let _ = writeln!(
+        o,
+        "<h2>Timeline</h2>\n<p>Ship time from the start{}: {} h; transit at {} kn, {} h on each station besides the dive.</p>",
+        c.start_utc
+            .as_ref()
+            .map_or(String::new(), |u| format!(" ({})", escape_html(u))),
+        h(c.total_time_h),
+        crate::mission::validate::fmt_value(c.speed_kn),
+        crate::mission::validate::fmt_value(c.station_overhead_h)
+    );
     o.push_str(&timeline_svg(c));
     o.push('\n');
     for s in &c.stations {

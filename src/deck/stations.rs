@@ -287,10 +287,19 @@ pub fn parse(text: &str, file: &str) -> Result<Vec<Station>, StationError> {
 /// Great-circle distance between two positions, m (haversine on a sphere of the mean Earth
 /// radius 6 371 008.8 m, IUGG).
 pub fn distance_m(a: &Station, b: &Station) -> f64 {
+    great_circle_m(
+        (a.latitude_deg, a.longitude_deg),
+        (b.latitude_deg, b.longitude_deg),
+    )
+}
+
+/// Great-circle distance between two (degrees north, degrees east) positions, m (haversine on
+/// a sphere of the mean Earth radius 6 371 008.8 m, IUGG).
+pub fn great_circle_m(a: (f64, f64), b: (f64, f64)) -> f64 {
     const R_M: f64 = 6_371_008.8;
-    let (p1, p2) = (a.latitude_deg.to_radians(), b.latitude_deg.to_radians());
+    let (p1, p2) = (a.0.to_radians(), b.0.to_radians());
     let dp = p2 - p1;
-    let dl = (b.longitude_deg - a.longitude_deg).to_radians();
+    let dl = (b.1 - a.1).to_radians();
     let h = (dp / 2.0).sin().powi(2) + p1.cos() * p2.cos() * (dl / 2.0).sin().powi(2);
     2.0 * R_M * h.sqrt().min(1.0).asin()
 }

@@ -312,6 +312,7 @@ mod station_tests {
             samples: 0,
             seed: 1,
             threads: 1,
+            start_unix_s: None,
         };
         let plan = crate::deck::cruise::plan_cruise(&m, &list, &options).unwrap();
         let source = crate::mission::load::Source {
