@@ -164,10 +164,9 @@ fn the_ship_steams_between_stations_along_great_circles() {
     let slow = write(
         &dir,
         "slow.toml",
-        &deck_text().replace(
-            "safe_working_load_kg = 1500.0",
-            "safe_working_load_kg = 1500.0\nspeed_kn = 5.0\nstation_overhead_h = 0.0",
-        ),
+        &deck_text()
+            .replace("speed_kn = 10.0", "speed_kn = 5.0")
+            .replace("station_overhead_h = 2.0", "station_overhead_h = 0.0"),
     );
     let (_, s) = json(&[
         "cruise",
@@ -183,10 +182,7 @@ fn the_ship_steams_between_stations_along_great_circles() {
     let bad = write(
         &dir,
         "bad.toml",
-        &deck_text().replace(
-            "safe_working_load_kg = 1500.0",
-            "safe_working_load_kg = 1500.0\nspeed_kn = 400.0",
-        ),
+        &deck_text().replace("speed_kn = 10.0", "speed_kn = 400.0"),
     );
     let (code, _, err) = run(&["cruise", STATIONS, &bad]);
     assert_eq!(code, 2);
@@ -229,15 +225,18 @@ fn utc_times_round_trip() {
 
 /// The deck mission with the sea-water mission's current profile (to 5500 m).
 fn deck_with_current() -> Mission {
+    lander::mission::parse(&deck_with_current_text(), "deck-current.toml").unwrap()
+}
+
+fn deck_with_current_text() -> String {
     let sea = std::fs::read_to_string("missions/western-pacific-2021-seawater.toml").unwrap();
     let a = sea.find("\n[current]\n").unwrap() + 1;
     let b = a + sea[a..].find("\n[uncertainty]").unwrap();
-    let text = deck_text().replacen(
+    deck_text().replacen(
         "\n[uncertainty]\n",
         &format!("\n{}\n\n[uncertainty]\n", &sea[a..b]),
         1,
-    );
-    lander::mission::parse(&text, "deck-current.toml").unwrap()
+    )
 }
 
 #[test]
@@ -301,6 +300,41 @@ fn with_a_current_the_drop_point_is_upstream_so_the_lander_lands_on_the_station(
     ] {
         assert!(json["stations"][0][k].is_f64(), "{k}");
     }
+    // The printable plan gives both positions, on the summary and on the station's sheet.
+    let dir = tempfile::tempdir().unwrap();
+    let mission = write(&dir, "current.toml", &deck_with_current_text());
+    let list = write(&dir, "s.csv", text);
+    let html = dir.path().join("c.html");
+    let (code, out, err) = run(&[
+        "cruise",
+        &list,
+        &mission,
+        "--monte-carlo",
+        "0",
+        "--out",
+        html.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let a = &c.stations[0];
+    let drop = format!(
+        "drop at {:.5}°N {:.5}°E",
+        a.drop_latitude_deg.unwrap(),
+        a.drop_longitude_deg.unwrap()
+    );
+    let up = format!(
+        "surfaces at {:.5}°N {:.5}°E",
+        a.surface_latitude_deg.unwrap(),
+        a.surface_longitude_deg.unwrap()
+    );
+    assert!(out.contains(&drop), "{drop} in {out}");
+    assert!(out.contains(&up), "{up} in {out}");
+    let html = std::fs::read_to_string(html).unwrap();
+    assert!(html.contains("<th>drop at</th>"));
+    // The station's pre-dive sheet names the drop point in its site line.
+    assert!(
+        html.contains(&format!("{drop} (")),
+        "drop point on the sheet"
+    );
 }
 
 /// A descent log of `design` to `depth_m` by the model with drag scale `scale`: a fix every
@@ -429,4 +463,38 @@ fn the_plan_learns_dive_by_dive() {
     let (code, _, err) = run(&["cruise", STATIONS, "--dives", "no/such/dir"]);
     assert_eq!(code, 2);
     assert!(err.contains("--dives"), "{err}");
+}
+
+#[test]
+fn check_and_buildable_take_every_count_at_its_maximum_and_four_weight_kinds() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = deck_text()
+        .replace("count = 80", "count = 10000")
+        .replace("count = 30", "count = 10000")
+        .replace(
+            "[[inventory.plate]]\nname = \"plate 0.80 m2\"",
+            "[[inventory.weight]]\nname = \"10 kg steel weight\"\nmass_kg = 10.0\ncount = 10000\n\n\
+             [[inventory.weight]]\nname = \"1 kg steel weight\"\nmass_kg = 1.0\ncount = 10000\n\n\
+             [[inventory.plate]]\nname = \"plate 0.80 m2\"",
+        );
+    assert_eq!(text.matches("count = 10000").count(), 4);
+    let mission = write(&dir, "big.toml", &text);
+    let (code, out, err) = run(&["check", &mission]);
+    assert_eq!(code, 0, "{out}{err}");
+    let (code, out, err) = run(&["optimize", &mission, "--buildable", "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    // Exact: the ballast range holds 211 whole kilograms (370-580 kg) per plate, whatever the
+    // counts.
+    assert_eq!(v["method"], "exact");
+    let designs = v["buildable_designs"].as_u64().unwrap();
+    assert_eq!(designs, 3 * 3 * 211);
+    // The loading uses the fewest pieces: never more 1 kg weights than needed below 5 kg.
+    for p in v["points"].as_array().unwrap() {
+        for l in p["loading"].as_array().unwrap() {
+            if l["item"] == "1 kg steel weight" {
+                assert!(l["count"].as_u64().unwrap() < 5, "{l}");
+            }
+        }
+    }
 }

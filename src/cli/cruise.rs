@@ -164,6 +164,21 @@ pub fn run(args: &CruiseArgs) -> Result<ExitCode, CliError> {
                 "{} ({:.4}°N {:.4}°E)",
                 s.name, s.latitude_deg, s.longitude_deg
             );
+            if let (Some(lat), Some(lon), Some(d)) =
+                (s.drop_latitude_deg, s.drop_longitude_deg, s.landing_drift_m)
+            {
+                station_mission.site.name.push_str(&format!(
+                    " · drop at {lat:.5}°N {lon:.5}°E ({d:.0} m upstream)"
+                ));
+                if let (Some(lat), Some(lon)) = (s.surface_latitude_deg, s.surface_longitude_deg) {
+                    station_mission
+                        .site
+                        .name
+                        .push_str(&format!(" · surfaces at {lat:.5}°N {lon:.5}°E"));
+                }
+            }
+            // The drag scale this station was planned with (calibrated on the dives so far).
+            station_mission.drag.scale = s.drag_scale;
             station_mission.site.depth_m = s.depth_m;
             let model = Model::new(&station_mission);
             let mc = (args.monte_carlo > 0).then_some(crate::montecarlo::Options {

@@ -164,26 +164,21 @@ pub fn text(c: &Cruise, inventory: &super::inventory::Inventory) -> String {
                 h(s.depart_at_h)
             );
         }
-        if let (Some(lat), Some(lon)) = (s.drop_latitude_deg, s.drop_longitude_deg) {
-            match s.landing_drift_m {
-                Some(d) => {
-                    let _ = writeln!(
-                        o,
-                        "  drop at {lat:.5}°N {lon:.5}°E: drifts {d:.0} m on the way down and lands on the station"
-                    );
-                }
-                None => {
-                    let _ = writeln!(o, "  drop at {lat:.5}°N {lon:.5}°E (no current profile)");
-                }
-            }
-        }
-        if let (Some(lat), Some(lon)) = (s.surface_latitude_deg, s.surface_longitude_deg) {
+        if let (Some(lat), Some(lon), Some(d)) =
+            (s.drop_latitude_deg, s.drop_longitude_deg, s.landing_drift_m)
+        {
             let _ = writeln!(
                 o,
-                "  surfaces at {lat:.5}°N {lon:.5}°E{}",
-                s.drift_m
-                    .map_or(String::new(), |d| format!(", {d:.0} m from the drop"))
+                "  drop at {lat:.5}°N {lon:.5}°E: drifts {d:.0} m on the way down and lands on the station"
             );
+            if let (Some(lat), Some(lon)) = (s.surface_latitude_deg, s.surface_longitude_deg) {
+                let _ = writeln!(
+                    o,
+                    "  surfaces at {lat:.5}°N {lon:.5}°E{}",
+                    s.drift_m
+                        .map_or(String::new(), |d| format!(", {d:.0} m from the drop"))
+                );
+            }
         }
         if s.dived || !s.calibrated_from.is_empty() {
             let _ = writeln!(
