@@ -96,6 +96,15 @@ fn bench(c: &mut Criterion) {
     group.bench_function("cruise_50_stations_mc_10000", |bench| {
         bench.iter(|| cruise::plan_cruise(&big, &list, &options).expect("cruise"))
     });
+    // The same cruise without the Monte Carlo: the enumeration, the Pareto sets, the dives, the
+    // ship's clock (what does not scale with the samples).
+    let plan_only = cruise::Options {
+        samples: 0,
+        ..options
+    };
+    group.bench_function("cruise_50_stations_plan_only", |bench| {
+        bench.iter(|| cruise::plan_cruise(&big, &list, &plan_only).expect("cruise"))
+    });
     group.finish();
 }
 
