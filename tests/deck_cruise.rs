@@ -225,7 +225,7 @@ fn utc_times_round_trip() {
 
 /// The deck mission with the sea-water mission's current profile (to 5500 m).
 fn deck_with_current() -> Mission {
-    lander::mission::parse(&deck_with_current_text(), "deck-current.toml").unwrap()
+    lander::load::parse(&deck_with_current_text(), "deck-current.toml").unwrap()
 }
 
 fn deck_with_current_text() -> String {
@@ -378,7 +378,7 @@ fn the_plan_learns_dive_by_dive() {
     let dives = dir.path().join("dives");
     std::fs::create_dir(&dives).unwrap();
     let dives_arg = dives.to_str().unwrap();
-    let base = lander::mission::parse(&deck_text(), DECK).unwrap();
+    let base = lander::load::parse(&deck_text(), DECK).unwrap();
     let args = |extra: &[&str]| {
         let mut a = vec!["cruise", STATIONS, "--monte-carlo", "0", "--format", "json"];
         a.extend_from_slice(extra);
