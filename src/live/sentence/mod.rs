@@ -26,6 +26,10 @@
 
 use std::fmt;
 
+mod deck;
+pub use deck::{OPERATOR_PREFIX, OperatorEvent, RangeReply, clock_s};
+use deck::{operator, range_reply};
+
 /// Longest line read, bytes (NMEA 0183 allows 82; proprietary sentences run longer).
 pub const MAX_LINE_BYTES: usize = 512;
 
@@ -86,6 +90,8 @@ pub enum FixKind {
     Pevossb,
     /// A `time,depth_m` CSV row.
     Csv,
+    /// A deck box's slant range turned into a depth (with the ship's position).
+    Range,
 }
 
 /// One position of the lander.
@@ -130,6 +136,10 @@ pub enum Sentence {
         /// Seconds per unit of the time column.
         seconds_per_unit: f64,
     },
+    /// A deck box's range reply (`RNG:`).
+    Range(RangeReply),
+    /// An operator's event written in a recording by `lander live` (`# lander: …`).
+    Operator(OperatorEvent),
     /// A blank line or a `#` comment: nothing to count.
     Blank,
 }
@@ -250,8 +260,14 @@ pub fn parse(bytes: &[u8]) -> Result<Sentence, Reject> {
     let text = std::str::from_utf8(bytes).map_err(|_| Reject::InvalidUtf8)?;
     let line = text.trim_matches(|c: char| c.is_whitespace() || c == '\0');
     let line = line.trim_start_matches('\u{feff}');
-    if line.is_empty() || line.starts_with('#') {
+    if line.is_empty() {
         return Ok(Sentence::Blank);
+    }
+    if line.starts_with('#') {
+        return Ok(operator(line));
+    }
+    if let Some(at) = line.find("RNG:") {
+        return range_reply(line, at);
     }
     if line.starts_with('$') || line.starts_with('!') {
         return nmea(line);
@@ -731,6 +747,7 @@ pub fn timestamp_s(bytes: &[u8]) -> Option<f64> {
             FixTime::TimeOfDay(t) | FixTime::SinceDrop(t) => t,
         }),
         Ok(Sentence::ShipPosition { time_of_day_s, .. }) => time_of_day_s,
+        Ok(Sentence::Range(r)) => Some(r.time_of_day_s),
         _ => None,
     }
 }
@@ -751,6 +768,53 @@ mod tests {
             Err(r) => r,
             Ok(s) => panic!("{}: accepted as {s:?}", String::from_utf8_lossy(line)),
         }
+    }
+
+    #[test]
+    fn deck_box_ranges_and_operator_events() {
+        let r = parse(b"2021-01-14 23:41:07.250000 RNG: TX = 12.00 RX = 12.00 TIME = 6.8375")
+            .expect("a range");
+        assert_eq!(
+            r,
+            Sentence::Range(RangeReply {
+                time_of_day_s: 23.0 * 3600.0 + 41.0 * 60.0 + 7.25,
+                tx_khz: 12.0,
+                rx_khz: 12.0,
+                two_way_s: Some(6.8375),
+            })
+        );
+        let Sentence::Range(n) =
+            parse(b"2021-01-14 23:41:27.250000 RNG: TX = 12.00 RX = 11.50 TIME = --.---")
+                .expect("a no-reply")
+        else {
+            panic!("not a range")
+        };
+        assert_eq!(n.two_way_s, None);
+        assert_eq!(n.beacon(), "RNG11.50");
+        for bad in [
+            "RNG: TX = 12.00 RX = 12.00 TIME = 6.8",
+            "2021-01-14 23:41:07 RNG: TX = 12.00 RX = 12.00 TIME = -1",
+            "2021-01-14 23:41:07 RNG: TX = 500 RX = 12.00 TIME = 6.8",
+            "2021-01-14 23:41:07 RNG: TX 12.00",
+        ] {
+            let e = reject(bad.as_bytes());
+            assert_eq!(e.word(), "bad-field", "{bad}: {e}");
+            assert!(e.to_string().starts_with("RNG field"), "{e}");
+        }
+        assert_eq!(
+            timestamp_s(b"2021-01-14 00:00:05.5 RNG: TX = 12 RX = 12 TIME = 1"),
+            Some(5.5)
+        );
+        let ev = OperatorEvent::Release(86_399.5);
+        assert_eq!(ev.line(), "# lander: release-at 23:59:59.50");
+        assert_eq!(parse(ev.line().as_bytes()), Ok(Sentence::Operator(ev)));
+        assert_eq!(
+            parse(b"# lander: drop-at 10:00:00"),
+            Ok(Sentence::Operator(OperatorEvent::Drop(36_000.0)))
+        );
+        assert_eq!(parse(b"# lander synthetic feed"), Ok(Sentence::Blank));
+        assert_eq!(clock_s("24:00:00"), None);
+        assert_eq!(clock_s("1:00:00"), None);
     }
 
     #[test]
