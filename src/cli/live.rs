@@ -170,6 +170,9 @@ pub struct ImportTrackArgs {
     /// The dive log to write (CSV, time_s,depth_m).
     #[arg(long, value_name = "LOG.csv")]
     pub out: PathBuf,
+    /// Replace an output file even if it is read-only.
+    #[arg(long)]
+    pub force: bool,
     /// Output of the summary (text or json).
     #[arg(long, value_enum, default_value_t = super::args::Format::Text)]
     pub format: super::args::Format,
@@ -324,7 +327,7 @@ pub fn run(a: &LiveArgs) -> Result<ExitCode, CliError> {
                     break;
                 }
             }
-            Event::Status(m) => eprintln!("lander live: {m}"),
+            Event::Status(m) => crate::messages::status(m),
             Event::End => break,
         }
     }
@@ -347,11 +350,7 @@ pub fn run(a: &LiveArgs) -> Result<ExitCode, CliError> {
     Ok(ExitCode::from(EXIT_OK))
 }
 
-/// `h:mm:ss` of a duration, s.
-fn hms(t_s: f64) -> String {
-    let t = t_s.max(0.0).round() as u64;
-    format!("{}:{:02}:{:02}", t / 3600, t / 60 % 60, t % 60)
-}
+use crate::format::{hms, since_drop};
 
 /// One readable line per fix (`--format text`).
 pub fn text_line(s: &Session, r: &Report) -> String {
@@ -362,7 +361,7 @@ pub fn text_line(s: &Session, r: &Report) -> String {
             .map_or_else(|| "--:--:--".into(), |u| format_utc(u)[..8].to_string()),
     );
     if let Some(t) = fix.and_then(|f| f.t_s) {
-        line.push_str(&format!(" T+{}", hms(t)));
+        line.push_str(&format!(" {}", since_drop(t)));
     }
     if !r.beacon.is_empty() {
         line.push_str(&format!(" {}", r.beacon));
@@ -388,13 +387,13 @@ pub fn text_line(s: &Session, r: &Report) -> String {
         let now = fix.and_then(|f| f.t_s).unwrap_or(0.0);
         match (r.state, clock) {
             (State::Landed | State::Releasing | State::Ascending | State::Surfaced, Some(c)) => {
-                line.push_str(&format!("  landed {c} (T+{})", hms(eta)));
+                line.push_str(&format!("  landed {c} ({})", since_drop(eta)));
             }
             (_, Some(c)) => line.push_str(&format!("  ETA {c} in {}", hms(eta - now))),
             (State::Landed | State::Releasing | State::Ascending | State::Surfaced, None) => {
-                line.push_str(&format!("  landed T+{}", hms(eta)));
+                line.push_str(&format!("  landed {}", since_drop(eta)));
             }
-            (_, None) => line.push_str(&format!("  ETA T+{} in {}", hms(eta), hms(eta - now))),
+            (_, None) => line.push_str(&format!("  ETA {} in {}", since_drop(eta), hms(eta - now))),
         }
         if let (Some(p5), Some(p95)) = (e.eta_p5_s, e.eta_p95_s)
             && p95 > p5
@@ -478,17 +477,17 @@ fn summary_text(s: &session::Summary, dropped: u64, errors: u64) -> String {
             out.push_str(&format!(", E {e:.0} N {n:.0} m of the drop point"));
         }
     } else if let Some(eta) = s.eta_s {
-        out.push_str(&format!("\n  predicted landing T+{}", hms(eta)));
+        out.push_str(&format!("\n  predicted landing {}", since_drop(eta)));
     }
     if let Some(t0) = s.liftoff_t_s {
-        out.push_str(&format!("\n  lift-off T+{}", hms(t0)));
+        out.push_str(&format!("\n  lift-off {}", since_drop(t0)));
         if let Some(k) = s.ascent_scale {
             out.push_str(&format!(", ascent ×{k:.3} the planned speed"));
         }
     } else if let Some(cmd) = s.release_cmd_t_s {
         out.push_str(&format!(
-            "\n  release sent T+{}, no lift-off seen",
-            hms(cmd)
+            "\n  release sent {}, no lift-off seen",
+            since_drop(cmd)
         ));
     }
     if let Some(up) = s.eta_surface_s {
@@ -497,7 +496,7 @@ fn summary_text(s: &session::Summary, dropped: u64, errors: u64) -> String {
         } else {
             "predicted surfacing"
         };
-        out.push_str(&format!("\n  {word} T+{}", hms(up)));
+        out.push_str(&format!("\n  {word} {}", since_drop(up)));
         if let (Some(e), Some(n)) = (s.surface_east_m, s.surface_north_m) {
             out.push_str(&format!(", E {e:.0} N {n:.0} m of the drop point"));
         }
@@ -549,12 +548,8 @@ fn summary_text(s: &session::Summary, dropped: u64, errors: u64) -> String {
 pub fn run_import(a: &ImportTrackArgs) -> Result<ExitCode, CliError> {
     let mut s = session(&a.design, a.drop_time.as_deref())?;
     let shown = a.file.display().to_string();
-    let bytes = std::fs::read(&a.file).map_err(|e| {
-        CliError::Usage(match e.kind() {
-            std::io::ErrorKind::NotFound => format!("{shown}: no such file"),
-            _ => format!("{shown}: cannot read: {e}"),
-        })
-    })?;
+    let bytes = crate::fsutil::read_limited(&a.file)
+        .map_err(|e| CliError::Usage(format!("{shown}: {e}")))?;
     let mut rows = Vec::new();
     let mut take = |s: &mut Session, line: &[u8]| {
         if let Some(f) = s.line(line).and_then(|r| r.fix)
@@ -585,7 +580,14 @@ pub fn run_import(a: &ImportTrackArgs) -> Result<ExitCode, CliError> {
             rows.len()
         ))
     })?;
-    crate::fsutil::write_atomic(&a.out, text.as_bytes()).map_err(CliError::Output)?;
+    let to_stderr = crate::fsutil::is_stdout(&a.out);
+    crate::fsutil::write_atomic_with(
+        &a.out,
+        text.as_bytes(),
+        crate::fsutil::WriteOptions { force: a.force },
+    )
+    .map_err(|e| CliError::Output(format!("--out {e}")))?;
+    crate::messages::wrote_with(&a.out, &format!("{} fixes", rows.len()));
     let summary = s.summary();
     let report = match a.format {
         super::args::Format::Json => {
@@ -595,12 +597,8 @@ pub fn run_import(a: &ImportTrackArgs) -> Result<ExitCode, CliError> {
             }
             v.to_string()
         }
-        _ => format!(
-            "{}\nwrote {out_shown}: {} fixes",
-            summary_text(&summary, 0, 0),
-            rows.len()
-        ),
+        _ => summary_text(&summary, 0, 0),
     };
-    super::print(&format!("{report}\n"));
+    super::output::summary(&format!("{report}\n"), to_stderr);
     Ok(ExitCode::from(EXIT_OK))
 }
