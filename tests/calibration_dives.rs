@@ -1,4 +1,4 @@
-//! Calibration through the water column and across dives (issue 11, items 4 and 5): per-part
+//! Calibration through the water column and across dives: per-part
 //! reference densities, the weight trim, the shipped calibrated sea-water mission against the
 //! 2021 dive, the refusal of a fit one dive cannot determine, and two generated dives at two
 //! ballast masses that determine drag and weight together.
@@ -107,7 +107,7 @@ fn reference_density_keys_are_checked_and_optional() {
     assert!((w(&sea_heavy) - w(&sea) - 10.0).abs() < 1e-9);
 }
 
-/// Issue 11 item 4: the calibrated sea-water mission lands the 2021 design within 5 % of the
+/// The calibrated sea-water mission lands the 2021 design within 5 % of the
 /// observed landing with an RMS depth error at the fixes of at most 150 m, and is what its
 /// command makes.
 #[test]
@@ -230,7 +230,7 @@ fn generated_log(
     out
 }
 
-/// Issue 11 item 5: two generated dives at two ballast masses determine drag and weight trim
+/// Two generated dives at two ballast masses determine drag and weight trim
 /// together; the fit recovers both to 2 %, through the library and the command line.
 #[test]
 fn two_ballast_masses_recover_drag_and_weight_trim() {
@@ -329,14 +329,15 @@ fn two_ballast_masses_recover_drag_and_weight_trim() {
     assert!(v["weight_trim_std_error_kg"].as_f64().unwrap() > 0.0);
 }
 
-/// Issue 11 item 6: a model that misses its own dive log by more than 10 % in landing time
+/// A model that misses its own dive log by more than 10 % in landing time
 /// says so in one line, with the calibrated figure, in `simulate`, `check` and the sheet; the
 /// calibrated mission does not.
 #[test]
 fn a_model_off_its_log_says_so_in_simulate_check_and_the_sheet() {
-    let line = "the model misses its dive log sea-trial-2021.csv: it lands after 250.7 min, the \
-                log after 96.3 (+160 %); calibrated (weight trim +72.3 kg, `lander calibrate \
-                --fit weight-trim`): 100.5 min";
+    let line = "the model misses its dive log sea-trial-2021.csv (5 spheres, ballast 392.0 kg, \
+                plate 0.96 m², 5133 m): for that dive it lands after 250.7 min, the log after \
+                96.3 (+160 %); calibrated (weight trim +72.3 kg, `lander calibrate --fit \
+                weight-trim`): 100.5 min";
     for cmd in ["simulate", "check"] {
         let (_, out, err) = common::run(&[cmd, SEAWATER]);
         assert!(
@@ -365,8 +366,8 @@ fn a_model_off_its_log_says_so_in_simulate_check_and_the_sheet() {
     );
 }
 
-/// The planner's part of item 6: the flag is derived once with the model (not per keystroke),
-/// names the calibrated figure, goes when `m` switches to the calibrated model, and the
+/// The planner's model-misses-its-log flag: derived once with the model (not per keystroke),
+/// it names the calibrated figure, goes when `m` switches to the calibrated model, and the
 /// calibrated sea-water mission has none; its switch takes the trim off and back.
 #[test]
 fn the_planner_flags_a_model_off_its_log_and_m_clears_it() {
@@ -384,7 +385,7 @@ fn the_planner_flags_a_model_off_its_log_and_m_clears_it() {
     let miss = a.derived.log_miss.clone().expect("250.7 min against 96.3");
     assert_eq!(
         miss.short_line(),
-        "model misses sea-trial-2021.csv: lands 251 vs 96 min; calibrated 101"
+        "392 kg dive sea-trial-2021.csv: model 251, log 96 min; calibrated 101"
     );
     // A keystroke keeps it as it was (it depends on the model only).
     a.update(Action::Adjust(1, lander::tui::app::Step::Normal));

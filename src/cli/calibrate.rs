@@ -567,17 +567,27 @@ pub fn run(args: &CalibrateArgs) -> Result<ExitCode, CliError> {
 /// [`calibrate::miss::MISS_FRACTION`] in landing time ([`calibrate::miss::check`]). Logs that
 /// cannot be read are passed over here (`lander compare` reports them).
 pub fn log_miss(resolved: &Resolved) -> Option<calibrate::miss::LogMiss> {
+    calibrate::miss::check(&resolved.mission, &mission_logs(resolved))
+}
+
+/// The resolved mission's `site.dive_logs`, read; none when it names none or one cannot be
+/// read (`lander compare` reports that).
+pub fn mission_logs(resolved: &Resolved) -> Vec<crate::divelog::DiveLog> {
     if resolved.mission.site.dive_logs.is_empty() {
-        return None;
+        return Vec::new();
     }
-    let logs = crate::load::dive_logs(&resolved.mission, &resolved.source).ok()?;
-    calibrate::miss::check(&resolved.mission, &logs)
+    crate::load::dive_logs(&resolved.mission, &resolved.source).unwrap_or_default()
 }
 
 /// Prints [`log_miss`]'s line as a warning on standard error (standard output keeps the
 /// report, so JSON and captures stay as they are).
 pub fn warn_log_miss(resolved: &Resolved) {
     if let Some(miss) = log_miss(resolved) {
-        crate::messages::warning(miss.line());
+        warn_miss(&miss);
     }
+}
+
+/// Prints `miss`'s line as a warning on standard error.
+pub fn warn_miss(miss: &calibrate::miss::LogMiss) {
+    crate::messages::warning(miss.line());
 }

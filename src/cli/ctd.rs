@@ -271,6 +271,9 @@ pub fn run(a: &CtdArgs) -> Result<ExitCode, CliError> {
         super::output::check_out("--write", out, a.force)?;
     }
     let r = read(&a.file, &options).map_err(CliError::Usage)?;
+    for w in &r.cast.warnings {
+        crate::messages::warning(format!("{}: {w}", r.name));
+    }
     if let Some(out) = &a.write {
         write_mission(a, &r, out)?;
     }

@@ -106,14 +106,6 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode, CliError> {
         crate::mission::dive::release_after("--release-after", h)
             .map_err(|e| CliError::Usage(e.to_string()))?;
     }
-    if let Some(n) = args.monte_carlo
-        && !(1..=montecarlo::MAX_SAMPLES).contains(&n)
-    {
-        return Err(CliError::Usage(format!(
-            "--monte-carlo = {n}: must be a whole number of samples from 1 to {}",
-            montecarlo::MAX_SAMPLES
-        )));
-    }
     if let Some(path) = &args.trace {
         output::check_out("--trace", path, args.force)?;
     }
@@ -130,13 +122,22 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode, CliError> {
             crate::physics::descent::MAX_SAMPLES
         )));
     }
-    super::calibrate::warn_log_miss(&resolved);
+    // The log-miss line is the first of the warnings (all on standard error, and in JSON).
+    let miss = super::calibrate::log_miss(&resolved);
     let (mut report, descent) = output::build_with(
         &resolved,
         args.reference,
         args.trace_interval,
         args.release_after,
     )?;
+    if let Some(m) = &miss {
+        let a = crate::physics::assess(
+            &crate::physics::Model::new(&resolved.mission),
+            &resolved.design,
+            resolved.depth_m,
+        );
+        report.calibrated = output::calibrated_column(&resolved, m, &a);
+    }
     if let Some(samples) = args.monte_carlo {
         let options = montecarlo::Options {
             samples,
@@ -168,6 +169,7 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode, CliError> {
         let csv = trace_csv(&descent).map_err(|e| CliError::Output(e.to_string()))?;
         to_stderr = output::write_out("--trace", path, csv.as_bytes(), args.force)?;
     }
+    report.warnings.splice(0..0, miss.iter().map(|m| m.line()));
     let text = match args.format {
         Format::Text => output::text(&report),
         Format::Json => {

@@ -462,6 +462,7 @@ impl App {
             (
                 Self::log_rms(&mission, &logs, saved),
                 Self::log_miss(&mission, &logs, saved),
+                saved,
             ),
             (ModelChoice::Mission, Coefficients::of(&mission)),
             None,
@@ -608,6 +609,15 @@ pub struct Derived {
     /// calibrated figure ([`crate::calibrate::miss`]); like `log_rms_m` it changes only with
     /// the model, so it is computed at load and on `m`, never per keystroke.
     pub log_miss: Option<crate::calibrate::miss::LogMiss>,
+    /// Beside the model in use, where it misses a dive log: the model calibrated to the logs
+    /// for the design on screen ([`crate::calibrate::miss::beside`]; the fit itself is in
+    /// `log_miss`, so a keystroke costs one assessment and one descent more).
+    pub calibrated: Option<crate::calibrate::miss::Beside>,
+    /// The dive the logs recorded (the design and depth the mission was loaded with, or a
+    /// log's own `# dive:` line): the RMS figures and the log-miss line are about it.
+    pub logged: (Design, f64),
+    /// Whether the design and depth on screen are the logged dive's.
+    pub on_log_dive: bool,
     /// The model in use, as the title names it (`paper`, `calibrated (drag ×0.45)`).
     pub model_label: String,
     /// The coefficients everything here was computed with.
