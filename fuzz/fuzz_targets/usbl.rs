@@ -11,7 +11,10 @@ fuzz_target!(|data: &[u8]| {
         match sentence::parse(line) {
             Ok(Sentence::Fix(fix)) => assert!(fix.depth_m.is_finite(), "{fix:?}"),
             Ok(Sentence::Range(r)) => {
-                assert!(r.two_way_s.is_none_or(|t| t.is_finite() && t > 0.0), "{r:?}");
+                assert!(
+                    r.two_way_s.is_none_or(|t| t.is_finite() && t > 0.0),
+                    "{r:?}"
+                );
                 assert!(r.time_of_day_s.is_finite());
             }
             _ => {}
