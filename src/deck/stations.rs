@@ -59,40 +59,38 @@ struct Columns {
     target: Option<usize>,
 }
 
-/// Parses a station list (either layout) from `text`; `file` names it in errors.
-pub fn parse(text: &str, file: &str) -> Result<Vec<Station>, StationError> {
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let fail = |line: usize, field: &str, value: Option<&str>, allowed: String| StationError {
+/// Builds the error for `file` at `line`, naming `field`, the `value` as written and what is allowed.
+fn fail(
+    file: &str,
+    line: usize,
+    field: &str,
+    value: Option<&str>,
+    allowed: String,
+) -> StationError {
+    StationError {
         file: file.to_string(),
         line,
         field: field.to_string(),
         value: value.map(str::to_string),
         allowed,
-    };
-    let Some((header_index, header_line)) = text
-        .lines()
-        .enumerate()
-        .find(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
-    else {
-        return Err(fail(
-            1,
-            "header",
-            None,
-            "the file is empty; expected the header `name,latitude,longitude,depth_m` \
-             (or seaplan's `Name;Lat;Lon;Type;Comment;Depth`)"
-                .into(),
-        ));
-    };
+    }
+}
+
+/// Parses a station list (either layout) from `text`; `file` names it in errors.
+pub fn parse(text: &str, file: &str) -> Result<Vec<Station>, StationError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let (header_index, header_line) = find_header(text, file)?;
     let semicolon = header_line.contains(';');
     let delimiter = if semicolon { b';' } else { b',' };
     // The one CSV reader: it counts lines from the text (comment and blank lines included).
     let rows = crate::input::csv_rows_delimited(text, "station list", delimiter)
-        .map_err(|(line, m)| fail(line.unwrap_or(header_index + 1), "row", None, m))?;
+        .map_err(|(line, m)| fail(file, line.unwrap_or(header_index + 1), "row", None, m))?;
     let mut records = rows.into_iter();
     let header = match records.next() {
         Some(h) => h,
         None => {
             return Err(fail(
+                file,
                 header_index + 1,
                 "header",
                 None,
@@ -103,68 +101,10 @@ pub fn parse(text: &str, file: &str) -> Result<Vec<Station>, StationError> {
     let header_no = header.line;
     let header = csv::StringRecord::from(header.fields);
     let names: Vec<String> = header.iter().map(|h| h.trim().to_lowercase()).collect();
-    let find = |wanted: &[&str]| names.iter().position(|n| wanted.contains(&n.as_str()));
     let columns = if semicolon {
-        let need = |wanted: &[&str], what: &str| {
-            find(wanted).ok_or_else(|| {
-                fail(
-                    header_no,
-                    what,
-                    None,
-                    format!(
-                        "column missing: seaplan's layout is `Name;Lat;Lon;Type;Comment` with the \
-                         depth in a further column (header has: {})",
-                        names.join(";")
-                    ),
-                )
-            })
-        };
-        let name = need(&["name"], "Name")?;
-        let lat = need(&["lat", "latitude"], "Lat")?;
-        let lon = need(&["lon", "long", "longitude"], "Lon")?;
-        let depth = names
-            .iter()
-            .position(|n| n.contains("depth"))
-            .or(if names.len() > 5 { Some(5) } else { None })
-            .ok_or_else(|| {
-                fail(
-                    header_no,
-                    "Depth",
-                    None,
-                    "column missing: add the station depth (m) as a column after Comment".into(),
-                )
-            })?;
-        Columns {
-            name,
-            lat,
-            lon,
-            depth,
-            bottom: find(&["bottom_time_h"]),
-            target: find(&["target_descent_time_h"]),
-        }
+        seaplan_columns(&names, header_no, file)?
     } else {
-        let need = |wanted: &str| {
-            find(&[wanted]).ok_or_else(|| {
-                fail(
-                    header_no,
-                    wanted,
-                    None,
-                    format!(
-                        "column missing: the header must name name,latitude,longitude,depth_m \
-                         (optional bottom_time_h, target_descent_time_h); it has: {}",
-                        names.join(",")
-                    ),
-                )
-            })
-        };
-        Columns {
-            name: need("name")?,
-            lat: need("latitude")?,
-            lon: need("longitude")?,
-            depth: need("depth_m")?,
-            bottom: find(&["bottom_time_h"]),
-            target: find(&["target_descent_time_h"]),
-        }
+        csv_columns(&names, header_no, file)?
     };
     let mut stations: Vec<Station> = Vec::new();
     let mut seen: HashMap<String, usize> = HashMap::new();
@@ -176,107 +116,27 @@ pub fn parse(text: &str, file: &str) -> Result<Vec<Station>, StationError> {
         }
         if stations.len() >= MAX_STATIONS {
             return Err(fail(
+                file,
                 line,
                 "row",
                 None,
                 format!("at most {MAX_STATIONS} stations"),
             ));
         }
-        let field = |i: usize| record.get(i).map(str::trim).unwrap_or("");
-        let label = |i: usize| header.get(i).map(str::trim).unwrap_or("?").to_string();
-        let number = |i: usize, lo: f64, hi: f64, unit: &str| -> Result<f64, StationError> {
-            let raw = field(i);
-            if raw.is_empty() {
-                return Err(fail(
-                    line,
-                    &label(i),
-                    None,
-                    format!("is empty: give a number in [{lo}, {hi}] {unit}"),
-                ));
-            }
-            let text = if semicolon {
-                raw.replace(',', ".")
-            } else {
-                raw.to_string()
-            };
-            match text.parse::<f64>() {
-                Ok(v) if v.is_finite() && (lo..=hi).contains(&v) => Ok(v),
-                Ok(_) => Err(fail(
-                    line,
-                    &label(i),
-                    Some(raw),
-                    format!("must be a number in [{lo}, {hi}] {unit}"),
-                )),
-                Err(_) => Err(fail(
-                    line,
-                    &label(i),
-                    Some(raw),
-                    format!("is not a number: give {unit} in [{lo}, {hi}]"),
-                )),
-            }
-        };
-        let optional = |i: Option<usize>, hi: f64| -> Result<Option<f64>, StationError> {
-            match i {
-                Some(i) if !field(i).is_empty() => number(i, 0.0, hi, "h").map(Some),
-                _ => Ok(None),
-            }
-        };
-        let name = field(columns.name).to_string();
-        if name.is_empty() {
-            return Err(fail(
-                line,
-                &label(columns.name),
-                None,
-                "is empty: every station needs a name".into(),
-            ));
-        }
-        if name.chars().any(char::is_control) {
-            // The name is shown in tables, sheets and the planner: no terminal control codes.
-            return Err(fail(
-                line,
-                &label(columns.name),
-                Some(&name),
-                "holds control characters: names are printable text".into(),
-            ));
-        }
-        if let Some(first) = seen.get(&name) {
-            return Err(fail(
-                line,
-                &label(columns.name),
-                Some(&name),
-                format!("duplicate station name (first on line {first}): names must be unique"),
-            ));
-        }
-        let station = Station {
-            latitude_deg: number(columns.lat, -90.0, 90.0, "degrees north")?,
-            longitude_deg: number(columns.lon, -180.0, 360.0, "degrees east")?,
-            depth_m: {
-                let d = number(
-                    columns.depth,
-                    0.0,
-                    crate::mission::validate::MAX_DEPTH_M,
-                    "m",
-                )?;
-                if d <= 0.0 {
-                    return Err(fail(
-                        line,
-                        &label(columns.depth),
-                        Some(field(columns.depth)),
-                        "must be a depth greater than 0 m".into(),
-                    ));
-                }
-                d
-            },
-            bottom_time_h: optional(columns.bottom, 1000.0)?,
-            target_descent_time_h: optional(columns.target, 48.0)?,
-            name: name.clone(),
+        let row = Row {
+            record: &record,
+            header: &header,
             line,
+            semicolon,
+            file,
         };
-        seen.insert(name, line);
+        let station = row.station(columns, &seen)?;
+        seen.insert(station.name.clone(), line);
         stations.push(station);
     }
     if stations.is_empty() {
         return Err(fail(
+            file,
             header_no,
             "row",
             None,
@@ -284,6 +144,235 @@ pub fn parse(text: &str, file: &str) -> Result<Vec<Station>, StationError> {
         ));
     }
     Ok(stations)
+}
+
+/// Finds the header: the first line that is neither blank nor a `#` comment, with its 0-based index.
+fn find_header<'t>(text: &'t str, file: &str) -> Result<(usize, &'t str), StationError> {
+    text.lines()
+        .enumerate()
+        .find(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'))
+        .ok_or_else(|| {
+            fail(
+                file,
+                1,
+                "header",
+                None,
+                "the file is empty; expected the header `name,latitude,longitude,depth_m` \
+                 (or seaplan's `Name;Lat;Lon;Type;Comment;Depth`)"
+                    .into(),
+            )
+        })
+}
+
+/// The position of the first lower-case header name among `wanted`.
+fn find_column(names: &[String], wanted: &[&str]) -> Option<usize> {
+    names.iter().position(|n| wanted.contains(&n.as_str()))
+}
+
+/// The columns of seaplan's semicolon layout, from the lower-cased header `names` on line `header_no`.
+fn seaplan_columns(
+    names: &[String],
+    header_no: usize,
+    file: &str,
+) -> Result<Columns, StationError> {
+    let need = |wanted: &[&str], what: &str| {
+        find_column(names, wanted).ok_or_else(|| {
+            fail(
+                file,
+                header_no,
+                what,
+                None,
+                format!(
+                    "column missing: seaplan's layout is `Name;Lat;Lon;Type;Comment` with the \
+                     depth in a further column (header has: {})",
+                    names.join(";")
+                ),
+            )
+        })
+    };
+    let name = need(&["name"], "Name")?;
+    let lat = need(&["lat", "latitude"], "Lat")?;
+    let lon = need(&["lon", "long", "longitude"], "Lon")?;
+    let depth = names
+        .iter()
+        .position(|n| n.contains("depth"))
+        .or(if names.len() > 5 { Some(5) } else { None })
+        .ok_or_else(|| {
+            fail(
+                file,
+                header_no,
+                "Depth",
+                None,
+                "column missing: add the station depth (m) as a column after Comment".into(),
+            )
+        })?;
+    Ok(Columns {
+        name,
+        lat,
+        lon,
+        depth,
+        bottom: find_column(names, &["bottom_time_h"]),
+        target: find_column(names, &["target_descent_time_h"]),
+    })
+}
+
+/// The columns of the CSV layout, from the lower-cased header `names` on line `header_no`.
+fn csv_columns(names: &[String], header_no: usize, file: &str) -> Result<Columns, StationError> {
+    let need = |wanted: &str| {
+        find_column(names, &[wanted]).ok_or_else(|| {
+            fail(
+                file,
+                header_no,
+                wanted,
+                None,
+                format!(
+                    "column missing: the header must name name,latitude,longitude,depth_m \
+                     (optional bottom_time_h, target_descent_time_h); it has: {}",
+                    names.join(",")
+                ),
+            )
+        })
+    };
+    Ok(Columns {
+        name: need("name")?,
+        lat: need("latitude")?,
+        lon: need("longitude")?,
+        depth: need("depth_m")?,
+        bottom: find_column(names, &["bottom_time_h"]),
+        target: find_column(names, &["target_descent_time_h"]),
+    })
+}
+
+/// One non-blank data row with what is needed to read its fields and name them in errors.
+struct Row<'a> {
+    record: &'a csv::StringRecord,
+    header: &'a csv::StringRecord,
+    line: usize,
+    semicolon: bool,
+    file: &'a str,
+}
+
+impl Row<'_> {
+    /// The trimmed field in column `i` (empty if the row is short).
+    fn field(&self, i: usize) -> &str {
+        self.record.get(i).map(str::trim).unwrap_or("")
+    }
+
+    /// The header label of column `i`, as written, for errors.
+    fn label(&self, i: usize) -> String {
+        self.header.get(i).map(str::trim).unwrap_or("?").to_string()
+    }
+
+    /// The number in column `i`, required and in [`lo`, `hi`] `unit` (decimal commas in seaplan's layout).
+    fn number(&self, i: usize, lo: f64, hi: f64, unit: &str) -> Result<f64, StationError> {
+        let raw = self.field(i);
+        if raw.is_empty() {
+            return Err(fail(
+                self.file,
+                self.line,
+                &self.label(i),
+                None,
+                format!("is empty: give a number in [{lo}, {hi}] {unit}"),
+            ));
+        }
+        let text = if self.semicolon {
+            raw.replace(',', ".")
+        } else {
+            raw.to_string()
+        };
+        match text.parse::<f64>() {
+            Ok(v) if v.is_finite() && (lo..=hi).contains(&v) => Ok(v),
+            Ok(_) => Err(fail(
+                self.file,
+                self.line,
+                &self.label(i),
+                Some(raw),
+                format!("must be a number in [{lo}, {hi}] {unit}"),
+            )),
+            Err(_) => Err(fail(
+                self.file,
+                self.line,
+                &self.label(i),
+                Some(raw),
+                format!("is not a number: give {unit} in [{lo}, {hi}]"),
+            )),
+        }
+    }
+
+    /// The optional time in column `i`, h in [0, `hi`]; `None` if there is no such column or it is empty.
+    fn optional(&self, i: Option<usize>, hi: f64) -> Result<Option<f64>, StationError> {
+        match i {
+            Some(i) if !self.field(i).is_empty() => self.number(i, 0.0, hi, "h").map(Some),
+            _ => Ok(None),
+        }
+    }
+
+    /// The station name: not empty, printable, and not in `seen` (name to first line).
+    fn name(&self, column: usize, seen: &HashMap<String, usize>) -> Result<String, StationError> {
+        let name = self.field(column).to_string();
+        if name.is_empty() {
+            return Err(fail(
+                self.file,
+                self.line,
+                &self.label(column),
+                None,
+                "is empty: every station needs a name".into(),
+            ));
+        }
+        if name.chars().any(char::is_control) {
+            // The name is shown in tables, sheets and the planner: no terminal control codes.
+            return Err(fail(
+                self.file,
+                self.line,
+                &self.label(column),
+                Some(&name),
+                "holds control characters: names are printable text".into(),
+            ));
+        }
+        if let Some(first) = seen.get(&name) {
+            return Err(fail(
+                self.file,
+                self.line,
+                &self.label(column),
+                Some(&name),
+                format!("duplicate station name (first on line {first}): names must be unique"),
+            ));
+        }
+        Ok(name)
+    }
+
+    /// The water depth in column `i`, m, greater than 0 and at most the mission's deepest.
+    fn depth(&self, i: usize) -> Result<f64, StationError> {
+        let d = self.number(i, 0.0, crate::mission::validate::MAX_DEPTH_M, "m")?;
+        if d <= 0.0 {
+            return Err(fail(
+                self.file,
+                self.line,
+                &self.label(i),
+                Some(self.field(i)),
+                "must be a depth greater than 0 m".into(),
+            ));
+        }
+        Ok(d)
+    }
+
+    /// The station in this row, its fields checked in the order name, position, depth, times.
+    fn station(
+        &self,
+        columns: Columns,
+        seen: &HashMap<String, usize>,
+    ) -> Result<Station, StationError> {
+        let name = self.name(columns.name, seen)?;
+        Ok(Station {
+            latitude_deg: self.number(columns.lat, -90.0, 90.0, "degrees north")?,
+            longitude_deg: self.number(columns.lon, -180.0, 360.0, "degrees east")?,
+            depth_m: self.depth(columns.depth)?,
+            bottom_time_h: self.optional(columns.bottom, 1000.0)?,
+            target_descent_time_h: self.optional(columns.target, 48.0)?,
+            name,
+            line: self.line,
+        })
+    }
 }
 
 /// Great-circle distance between two positions, m (haversine on a sphere of the mean Earth
