@@ -53,6 +53,37 @@ fn number(doc: &DocumentMut, table: &str, key: &str) -> Option<f64> {
         .or_else(|| item.as_integer().map(|i| i as f64))
 }
 
+/// A number taken out of schema 1 with the comment written above its key.
+type Taken = (f64, String);
+
+/// The schema-1 numbers the budget is built from.
+struct Schema1 {
+    /// `site.depth_m`, m (0 if absent): the placeholder depth rating.
+    site_depth_m: f64,
+    /// `lander.frame_mass_kg`, kg.
+    frame_mass: Taken,
+    /// `lander.frame_net_buoyancy_kg`, kg.
+    frame_b: Taken,
+    /// `lander.sphere_buoyancy_kg`, kg.
+    sphere_b: Taken,
+    /// `lander.ballast_density_kg_m3`, kg/m^3.
+    rho_b: Taken,
+    /// `buoyancy.reference_density_kg_m3`, kg/m^3.
+    rho_ref: Option<Taken>,
+    /// `buoyancy.sphere_volume_m3`, m^3.
+    v_sphere: Option<Taken>,
+    /// `buoyancy.frame_volume_m3`, m^3.
+    v_frame: Option<Taken>,
+    /// `ascent.dropped_hardware_mass_kg`, kg.
+    hw_mass: Option<Taken>,
+    /// `ascent.dropped_hardware_weight_in_water_kg`, kg.
+    hw_water: Option<Taken>,
+    /// The density the buoyancies hold at, kg/m^3 (the reference density, else the environment's).
+    rho: f64,
+    /// The comment on every part's depth rating placeholder.
+    placeholder: String,
+}
+
 /// Migrates the schema-1 mission `text` (already known to load) to schema 2; `file` names it.
 pub fn migrate(text: &str, file: &str) -> Result<String, MigrateError> {
     let fail = |message: String| MigrateError {
@@ -62,14 +93,29 @@ pub fn migrate(text: &str, file: &str) -> Result<String, MigrateError> {
     let mut doc: DocumentMut = text
         .parse()
         .map_err(|e: toml_edit::TomlError| fail(format!("not TOML: {}", e.message())))?;
+    set_schema_2(&mut doc).map_err(fail)?;
+    let s = take_schema_1(&mut doc).map_err(fail)?;
+    let mut parts = ArrayOfTables::new();
+    parts.push(frame_part(&s));
+    if s.hw_mass.as_ref().map_or(0.0, |h| h.0) > 0.0 {
+        parts.push(hardware_part(&s));
+    }
+    parts.push(sphere_part(&s));
+    parts.push(ballast_part(&s));
+    doc.insert("component", Item::ArrayOfTables(parts));
+    Ok(doc.to_string())
+}
+
+/// Checks the file says `schema = 1` and rewrites it as 2, keeping its decoration.
+fn set_schema_2(doc: &mut DocumentMut) -> Result<(), String> {
     match doc.get("schema").and_then(Item::as_integer) {
         Some(1) => {}
-        Some(2) => return Err(fail("is already schema 2".into())),
+        Some(2) => return Err("is already schema 2".into()),
         other => {
-            return Err(fail(format!(
+            return Err(format!(
                 "schema = {}: only schema-1 files can be migrated",
                 other.map_or("(missing)".to_string(), |v| v.to_string())
-            )));
+            ));
         }
     }
     if let Some(v) = doc.get_mut("schema").and_then(Item::as_value_mut) {
@@ -77,77 +123,97 @@ pub fn migrate(text: &str, file: &str) -> Result<String, MigrateError> {
         *v = 2.into();
         *v.decor_mut() = decor;
     }
-    let env_rho = number(&doc, "environment", "water_density_kg_m3").unwrap_or(1000.0);
-    let site_depth = number(&doc, "site", "depth_m").unwrap_or(0.0);
-    let lander = doc.get_mut("lander").and_then(Item::as_table_mut);
-    let mut lander = lander
-        .ok_or_else(|| fail("has no [lander] table".into()))?
-        .clone();
-    let need = |v: Option<(f64, String)>, k: &str| {
-        v.ok_or_else(|| fail(format!("lander.{k} is missing or not a number")))
-    };
-    let frame_mass = need(take(Some(&mut lander), "frame_mass_kg"), "frame_mass_kg")?;
-    let frame_b = need(
-        take(Some(&mut lander), "frame_net_buoyancy_kg"),
-        "frame_net_buoyancy_kg",
-    )?;
-    let sphere_b = need(
-        take(Some(&mut lander), "sphere_buoyancy_kg"),
-        "sphere_buoyancy_kg",
-    )?;
-    let rho_b = need(
-        take(Some(&mut lander), "ballast_density_kg_m3"),
-        "ballast_density_kg_m3",
-    )?;
-    doc["lander"] = Item::Table(lander);
+    Ok(())
+}
 
-    let buoyancy = doc.get_mut("buoyancy").and_then(Item::as_table_mut);
-    let (rho_ref, v_sphere, v_frame) = match buoyancy {
-        Some(b) => {
-            let r = take(Some(b), "reference_density_kg_m3");
-            let vs = take(Some(b), "sphere_volume_m3");
-            let vf = take(Some(b), "frame_volume_m3");
-            (r, vs, vf)
-        }
-        None => (None, None, None),
+/// Takes `keys` out of `table` in `doc`, removing the table if that leaves it empty.
+fn take_all<const N: usize>(
+    doc: &mut DocumentMut,
+    table: &str,
+    keys: [&str; N],
+) -> [Option<Taken>; N] {
+    let taken = match doc.get_mut(table).and_then(Item::as_table_mut) {
+        Some(t) => keys.map(|k| take(Some(t), k)),
+        None => [(); N].map(|_| None),
     };
     if doc
-        .get("buoyancy")
+        .get(table)
         .and_then(Item::as_table)
         .is_some_and(Table::is_empty)
     {
-        doc.remove("buoyancy");
+        doc.remove(table);
     }
+    taken
+}
+
+/// Takes the schema-1 numbers out of `doc` (`[lander]` ones are required).
+fn take_schema_1(doc: &mut DocumentMut) -> Result<Schema1, String> {
+    let env_rho = number(doc, "environment", "water_density_kg_m3").unwrap_or(1000.0);
+    let site_depth_m = number(doc, "site", "depth_m").unwrap_or(0.0);
+    let lander = doc.get_mut("lander").and_then(Item::as_table_mut);
+    let mut lander = lander.ok_or("has no [lander] table")?.clone();
+    let mut need = |k: &str| {
+        take(Some(&mut lander), k).ok_or_else(|| format!("lander.{k} is missing or not a number"))
+    };
+    let frame_mass = need("frame_mass_kg")?;
+    let frame_b = need("frame_net_buoyancy_kg")?;
+    let sphere_b = need("sphere_buoyancy_kg")?;
+    let rho_b = need("ballast_density_kg_m3")?;
+    doc["lander"] = Item::Table(lander);
+    let [rho_ref, v_sphere, v_frame] = take_all(
+        doc,
+        "buoyancy",
+        [
+            "reference_density_kg_m3",
+            "sphere_volume_m3",
+            "frame_volume_m3",
+        ],
+    );
+    let [hw_mass, hw_water] = take_all(
+        doc,
+        "ascent",
+        [
+            "dropped_hardware_mass_kg",
+            "dropped_hardware_weight_in_water_kg",
+        ],
+    );
     let rho = rho_ref.as_ref().map_or(env_rho, |r| r.0);
-    let ascent = doc.get_mut("ascent").and_then(Item::as_table_mut);
-    let (hw_mass, hw_water) = match ascent {
-        Some(a) => (
-            take(Some(a), "dropped_hardware_mass_kg"),
-            take(Some(a), "dropped_hardware_weight_in_water_kg"),
-        ),
-        None => (None, None),
-    };
-    if doc
-        .get("ascent")
-        .and_then(Item::as_table)
-        .is_some_and(Table::is_empty)
-    {
-        doc.remove("ascent");
-    }
-    let hw_mass_kg = hw_mass.as_ref().map_or(0.0, |h| h.0);
-    let hw_water_kg = hw_water.as_ref().map_or(0.0, |h| h.0);
     let placeholder = format!(
         "# PLACEHOLDER written by `lander migrate` (schema 1 has no depth ratings): the site \
-         depth, {site_depth} m. Replace it with the part's rated depth, m.\n"
+         depth, {site_depth_m} m. Replace it with the part's rated depth, m.\n"
     );
-    let rho_comment = match &rho_ref {
+    Ok(Schema1 {
+        site_depth_m,
+        frame_mass,
+        frame_b,
+        sphere_b,
+        rho_b,
+        rho_ref,
+        v_sphere,
+        v_frame,
+        hw_mass,
+        hw_water,
+        rho,
+        placeholder,
+    })
+}
+
+/// The dropped hardware's weight in air and in water, kg (0 when schema 1 lists none).
+fn hardware_kg(s: &Schema1) -> (f64, f64) {
+    (
+        s.hw_mass.as_ref().map_or(0.0, |h| h.0),
+        s.hw_water.as_ref().map_or(0.0, |h| h.0),
+    )
+}
+
+/// The frame part: schema 1's frame less the dropped hardware, with the budget's heading.
+fn frame_part(s: &Schema1) -> Table {
+    let (hw_mass_kg, hw_water_kg) = hardware_kg(s);
+    let rho_comment = match &s.rho_ref {
         Some((_, c)) if !c.is_empty() => c.clone(),
         _ => "# Density the weight in water holds at, kg/m^3 (schema 1's reference density).\n"
             .to_string(),
     };
-    let f = |x: f64| value(x);
-    let mut parts = ArrayOfTables::new();
-
     let mut frame = Table::new();
     frame.decor_mut().set_prefix(
         "\n# The buoyancy budget (schema 2), migrated from the schema-1 [lander] numbers.\n",
@@ -157,99 +223,120 @@ pub fn migrate(text: &str, file: &str) -> Result<String, MigrateError> {
     put(
         &mut frame,
         "weight_in_air_kg",
-        f(frame_mass.0 - hw_mass_kg),
-        &frame_mass.1,
+        value(s.frame_mass.0 - hw_mass_kg),
+        &s.frame_mass.1,
     );
     put(
         &mut frame,
         "weight_in_water_kg",
-        f(-frame_b.0 - hw_water_kg),
-        &frame_b.1,
+        value(-s.frame_b.0 - hw_water_kg),
+        &s.frame_b.1,
     );
     put(
         &mut frame,
         "measured_in_density_kg_m3",
-        f(rho),
+        value(s.rho),
         &rho_comment,
     );
-    if let Some((v, c)) = &v_frame {
-        put(&mut frame, "displaced_volume_m3", f(*v), c);
+    if let Some((v, c)) = &s.v_frame {
+        put(&mut frame, "displaced_volume_m3", value(*v), c);
     } else {
         put(
             &mut frame,
             "displaced_volume_m3",
-            f(0.0),
+            value(0.0),
             "# Schema 1 had no frame volume (constant buoyancy): 0 keeps its predictions.\n",
         );
     }
-    put(&mut frame, "depth_rating_m", f(site_depth), &placeholder);
-    parts.push(frame);
+    put(
+        &mut frame,
+        "depth_rating_m",
+        value(s.site_depth_m),
+        &s.placeholder,
+    );
+    frame
+}
 
-    if hw_mass_kg > 0.0 {
-        let mut hw = Table::new();
-        put(&mut hw, "name", value("hardware dropped at release"), "");
-        put(&mut hw, "role", value("fixed"), "");
-        put(
-            &mut hw,
-            "weight_in_air_kg",
-            f(hw_mass_kg),
-            hw_mass.as_ref().map_or("", |h| h.1.as_str()),
-        );
-        put(
-            &mut hw,
-            "weight_in_water_kg",
-            f(hw_water_kg),
-            hw_water.as_ref().map_or("", |h| h.1.as_str()),
-        );
-        put(&mut hw, "measured_in_density_kg_m3", f(rho), "");
-        put(
-            &mut hw,
-            "displaced_volume_m3",
-            f((hw_mass_kg - hw_water_kg) / rho),
-            "",
-        );
-        put(&mut hw, "depth_rating_m", f(site_depth), &placeholder);
-        put(&mut hw, "dropped", value(true), "");
-        parts.push(hw);
-    }
+/// The hardware dropped at release, as a fixed part with `dropped = true`.
+fn hardware_part(s: &Schema1) -> Table {
+    let (hw_mass_kg, hw_water_kg) = hardware_kg(s);
+    let mut hw = Table::new();
+    put(&mut hw, "name", value("hardware dropped at release"), "");
+    put(&mut hw, "role", value("fixed"), "");
+    put(
+        &mut hw,
+        "weight_in_air_kg",
+        value(hw_mass_kg),
+        s.hw_mass.as_ref().map_or("", |h| h.1.as_str()),
+    );
+    put(
+        &mut hw,
+        "weight_in_water_kg",
+        value(hw_water_kg),
+        s.hw_water.as_ref().map_or("", |h| h.1.as_str()),
+    );
+    put(&mut hw, "measured_in_density_kg_m3", value(s.rho), "");
+    put(
+        &mut hw,
+        "displaced_volume_m3",
+        value((hw_mass_kg - hw_water_kg) / s.rho),
+        "",
+    );
+    put(
+        &mut hw,
+        "depth_rating_m",
+        value(s.site_depth_m),
+        &s.placeholder,
+    );
+    put(&mut hw, "dropped", value(true), "");
+    hw
+}
 
+/// The flotation sphere, its weight in air a marked placeholder.
+fn sphere_part(s: &Schema1) -> Table {
     let mut sphere = Table::new();
     put(&mut sphere, "name", value("flotation sphere"), "");
     put(&mut sphere, "role", value("sphere"), "");
     put(
         &mut sphere,
         "weight_in_air_kg",
-        f(sphere_b.0.max(0.001)),
+        value(s.sphere_b.0.max(0.001)),
         "# PLACEHOLDER written by `lander migrate` (schema 1 has no weight in air of a sphere):\n\
          # replace it with the data sheet's, kg. It counts only in the weight in air (crane check).\n",
     );
     put(
         &mut sphere,
         "weight_in_water_kg",
-        f(-sphere_b.0),
-        &sphere_b.1,
+        value(-s.sphere_b.0),
+        &s.sphere_b.1,
     );
-    put(&mut sphere, "measured_in_density_kg_m3", f(rho), "");
+    put(&mut sphere, "measured_in_density_kg_m3", value(s.rho), "");
     put(
         &mut sphere,
         "displaced_volume_m3",
-        f(v_sphere.as_ref().map_or(0.0, |v| v.0)),
-        v_sphere.as_ref().map_or("", |v| v.1.as_str()),
+        value(s.v_sphere.as_ref().map_or(0.0, |v| v.0)),
+        s.v_sphere.as_ref().map_or("", |v| v.1.as_str()),
     );
-    put(&mut sphere, "depth_rating_m", f(site_depth), &placeholder);
-    parts.push(sphere);
+    put(
+        &mut sphere,
+        "depth_rating_m",
+        value(s.site_depth_m),
+        &s.placeholder,
+    );
+    sphere
+}
 
+/// The ballast weight stack, of schema 1's ballast density.
+fn ballast_part(s: &Schema1) -> Table {
     let mut ballast = Table::new();
     put(&mut ballast, "name", value("weight stack"), "");
     put(&mut ballast, "role", value("ballast"), "");
-    put(&mut ballast, "density_kg_m3", f(rho_b.0), &rho_b.1);
+    put(&mut ballast, "density_kg_m3", value(s.rho_b.0), &s.rho_b.1);
     put(
         &mut ballast,
         "depth_rating_m",
-        f(11000.0),
+        value(11000.0),
         "# Solid metal: no depth limit in the ocean.\n",
     );
-    parts.push(ballast);
-    doc.insert("component", Item::ArrayOfTables(parts));
-    Ok(doc.to_string())
+    ballast
 }
