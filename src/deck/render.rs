@@ -55,6 +55,17 @@ fn p_fail(s: &StationPlan) -> String {
 /// inventory used and the timeline's total.
 pub fn text(c: &Cruise, inventory: &super::inventory::Inventory) -> String {
     let mut o = String::new();
+    table_text(&mut o, c);
+    for (i, s) in c.stations.iter().enumerate() {
+        station_text(&mut o, i, s);
+    }
+    inventory_text(&mut o, c, inventory);
+    totals_text(&mut o, c);
+    o
+}
+
+/// Writes the cruise's title line and the table of stations, one a row, to `o`.
+fn table_text(o: &mut String, c: &Cruise) {
     let _ = writeln!(
         o,
         "Cruise  {} · {} stations · weight stacks {}",
@@ -125,85 +136,92 @@ pub fn text(c: &Cruise, inventory: &super::inventory::Inventory) -> String {
             p_fail(s)
         );
     }
-    for (i, s) in c.stations.iter().enumerate() {
-        let _ = writeln!(o);
+}
+
+/// Writes station `i`'s details to `o`: its loading list, failed checks, ship times, drift,
+/// drag scale and warnings.
+fn station_text(o: &mut String, i: usize, s: &StationPlan) {
+    let _ = writeln!(o);
+    let _ = writeln!(
+        o,
+        "{} {} ({:.4}°N {:.4}°E, {:.0} m): {}",
+        i + 1,
+        s.name,
+        s.latitude_deg,
+        s.longitude_deg,
+        s.depth_m,
+        match s.design {
+            Some(_) => format!("{} buildable designs in its Pareto set", s.pareto_designs),
+            None => "NOT PLANNED".to_string(),
+        }
+    );
+    for l in super::loading_lines(&s.loading) {
+        let _ = writeln!(o, "{l}");
+    }
+    for ch in s.deck_checks.iter().filter(|c| !c.pass) {
         let _ = writeln!(
             o,
-            "{} {} ({:.4}°N {:.4}°E, {:.0} m): {}",
-            i + 1,
-            s.name,
-            s.latitude_deg,
-            s.longitude_deg,
-            s.depth_m,
-            match s.design {
-                Some(_) => format!("{} buildable designs in its Pareto set", s.pareto_designs),
-                None => "NOT PLANNED".to_string(),
-            }
+            "  ✗ {} margin {:+.1} {}",
+            ch.name,
+            ch.margin,
+            ch.kind.unit()
         );
-        for l in super::loading_lines(&s.loading) {
-            let _ = writeln!(o, "{l}");
-        }
-        for ch in s.deck_checks.iter().filter(|c| !c.pass) {
-            let _ = writeln!(
-                o,
-                "  ✗ {} margin {:+.1} {}",
-                ch.name,
-                ch.margin,
-                ch.kind.unit()
-            );
-        }
-        if let Some(a) = &s.assessment {
-            for ch in a.checks.iter().filter(|c| !c.pass) {
-                let _ = writeln!(o, "  ✗ {} fails", ch.kind.name());
-            }
-        }
-        if s.design.is_some() {
-            let _ = writeln!(
-                o,
-                "  ship: {:.1} nm in {:.2} h, drop at {:.2} h{}, surfaces at {} h, leaves at {} h",
-                s.transit_nm,
-                s.transit_h,
-                s.drop_at_h,
-                s.drop_utc
-                    .as_ref()
-                    .map_or(String::new(), |u| format!(" ({u})")),
-                h(s.surfaced_at_h),
-                h(s.depart_at_h)
-            );
-        }
-        if let (Some(lat), Some(lon), Some(d)) =
-            (s.drop_latitude_deg, s.drop_longitude_deg, s.landing_drift_m)
-        {
-            let _ = writeln!(
-                o,
-                "  drop at {lat:.5}°N {lon:.5}°E: drifts {d:.0} m on the way down and lands on the station"
-            );
-            if let (Some(lat), Some(lon)) = (s.surface_latitude_deg, s.surface_longitude_deg) {
-                let _ = writeln!(
-                    o,
-                    "  surfaces at {lat:.5}°N {lon:.5}°E{}",
-                    s.drift_m
-                        .map_or(String::new(), |d| format!(", {d:.0} m from the drop"))
-                );
-            }
-        }
-        if s.dived || !s.calibrated_from.is_empty() {
-            let _ = writeln!(
-                o,
-                "  {}drag scale {} ({})",
-                if s.dived { "dived; " } else { "" },
-                crate::mission::validate::fmt_value(s.drag_scale),
-                if s.calibrated_from.is_empty() {
-                    "the mission's: no dive before it".to_string()
-                } else {
-                    format!("calibrated on {}", s.calibrated_from.join(", "))
-                }
-            );
-        }
-        for w in &s.warnings {
-            let _ = writeln!(o, "  warning: {w}");
+    }
+    if let Some(a) = &s.assessment {
+        for ch in a.checks.iter().filter(|c| !c.pass) {
+            let _ = writeln!(o, "  ✗ {} fails", ch.kind.name());
         }
     }
+    if s.design.is_some() {
+        let _ = writeln!(
+            o,
+            "  ship: {:.1} nm in {:.2} h, drop at {:.2} h{}, surfaces at {} h, leaves at {} h",
+            s.transit_nm,
+            s.transit_h,
+            s.drop_at_h,
+            s.drop_utc
+                .as_ref()
+                .map_or(String::new(), |u| format!(" ({u})")),
+            h(s.surfaced_at_h),
+            h(s.depart_at_h)
+        );
+    }
+    if let (Some(lat), Some(lon), Some(d)) =
+        (s.drop_latitude_deg, s.drop_longitude_deg, s.landing_drift_m)
+    {
+        let _ = writeln!(
+            o,
+            "  drop at {lat:.5}°N {lon:.5}°E: drifts {d:.0} m on the way down and lands on the station"
+        );
+        if let (Some(lat), Some(lon)) = (s.surface_latitude_deg, s.surface_longitude_deg) {
+            let _ = writeln!(
+                o,
+                "  surfaces at {lat:.5}°N {lon:.5}°E{}",
+                s.drift_m
+                    .map_or(String::new(), |d| format!(", {d:.0} m from the drop"))
+            );
+        }
+    }
+    if s.dived || !s.calibrated_from.is_empty() {
+        let _ = writeln!(
+            o,
+            "  {}drag scale {} ({})",
+            if s.dived { "dived; " } else { "" },
+            crate::mission::validate::fmt_value(s.drag_scale),
+            if s.calibrated_from.is_empty() {
+                "the mission's: no dive before it".to_string()
+            } else {
+                format!("calibrated on {}", s.calibrated_from.join(", "))
+            }
+        );
+    }
+    for w in &s.warnings {
+        let _ = writeln!(o, "  warning: {w}");
+    }
+}
+
+/// Writes the inventory at start and end, the shortfall and the pieces no stock can load to `o`.
+fn inventory_text(o: &mut String, c: &Cruise, inventory: &super::inventory::Inventory) {
     let _ = writeln!(o);
     let _ = writeln!(o, "Inventory (start → end)");
     let _ = writeln!(
@@ -260,6 +278,10 @@ pub fn text(c: &Cruise, inventory: &super::inventory::Inventory) -> String {
             c.unloadable_with_any_stock.join(", ")
         );
     }
+}
+
+/// Writes the ship time of the whole cruise and how many stations are not planned to `o`.
+fn totals_text(o: &mut String, c: &Cruise) {
     let transit_nm: f64 = c.stations.iter().map(|s| s.transit_nm).sum();
     let transit_h: f64 = c.stations.iter().map(|s| s.transit_h).sum();
     match c.total_time_h {
@@ -295,7 +317,6 @@ pub fn text(c: &Cruise, inventory: &super::inventory::Inventory) -> String {
             c.stations.len()
         );
     }
-    o
 }
 
 /// The plan as CSV, one station a row.
