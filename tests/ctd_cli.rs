@@ -358,4 +358,13 @@ fn ctd_warns_on_stderr_when_a_label_contradicts_a_column_name() {
         "{err}"
     );
     assert!(!out.contains("warning"), "{out}");
+    // The JSON summary carries the same warning in its `warnings` array.
+    let (code, out, err) = run(&["ctd", s(&cast), "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let json: serde_json::Value = serde_json::from_str(&out).expect("json");
+    let warnings = json["warnings"].as_array().expect("warnings array");
+    assert!(
+        warnings.len() == 1 && warnings[0].as_str().is_some_and(|w| w.contains("prDE")),
+        "{out}"
+    );
 }

@@ -111,6 +111,9 @@ pub struct Summary<'a> {
     pub bins: usize,
     /// Standard levels and the deepest bin.
     pub levels: Vec<Level>,
+    /// What the reader warned about (also on standard error), e.g. a unit label that
+    /// contradicts its column's name.
+    pub warnings: &'a [String],
 }
 
 /// The JSON summary of a read cast.
@@ -144,6 +147,7 @@ pub fn summary(r: &Read) -> Summary<'_> {
         bin_m: p.bin_m,
         bins: p.bins.len(),
         levels: p.standard_levels(),
+        warnings: &r.cast.warnings,
     }
 }
 
