@@ -22,7 +22,13 @@ fn app() -> App {
         no_color: true,
         ..TuiArgs::default()
     };
-    build_app(&args).expect("embedded default loads")
+    let mut a = build_app(&args).expect("embedded default loads");
+    // A recovery file that a planner killed by a signal left in this user's state folder must
+    // not steer these tests (the offer would take their first keys); it stays for the user.
+    if matches!(a.mode, Mode::Recover { .. }) {
+        a.mode = Mode::Normal;
+    }
+    a
 }
 
 /// A small Pareto set built from real steady evaluations (Eq. 11, 12) of feasible designs:
