@@ -535,6 +535,23 @@ fn repeated<'a>(labels: impl Iterator<Item = &'a str>) -> Option<(usize, usize)>
     None
 }
 
+/// Refuses a kind of inventory piece (`table` = `inventory.weight` or `inventory.plate`)
+/// listed twice under one label.
+fn one_kind_each(table: &str, labels: &[String]) -> Result<(), FieldError> {
+    match repeated(labels.iter().map(String::as_str)) {
+        None => Ok(()),
+        Some((i, first)) => Err(err(
+            &format!("{table}[{i}].name"),
+            crate::input::echo(&labels[i]),
+            format!(
+                "{table}[{first}] is {} already: list each kind once (add up the counts) \
+                 or name them apart",
+                crate::input::echo(&labels[first])
+            ),
+        )),
+    }
+}
+
 /// Refuses two components, two weights or two plates of one name: their loading lines and
 /// messages could not be told apart. An unnamed weight or plate goes by its label
 /// (`25 kg weight`), so two unnamed kinds of one size are a repeat too.
@@ -555,30 +572,9 @@ fn unique_names(m: &Mission) -> Result<(), FieldError> {
         return Ok(());
     };
     let weights: Vec<String> = inv.weights.iter().map(|w| w.label()).collect();
-    if let Some((i, first)) = repeated(weights.iter().map(String::as_str)) {
-        return Err(err(
-            &format!("inventory.weight[{i}].name"),
-            crate::input::echo(&weights[i]),
-            format!(
-                "inventory.weight[{first}] is {} already: list each kind once (add up the counts) \
-                 or name them apart",
-                crate::input::echo(&weights[first])
-            ),
-        ));
-    }
+    one_kind_each("inventory.weight", &weights)?;
     let plates: Vec<String> = inv.plates.iter().map(|p| p.label()).collect();
-    if let Some((i, first)) = repeated(plates.iter().map(String::as_str)) {
-        return Err(err(
-            &format!("inventory.plate[{i}].name"),
-            crate::input::echo(&plates[i]),
-            format!(
-                "inventory.plate[{first}] is {} already: list each kind once (add up the counts) \
-                 or name them apart",
-                crate::input::echo(&plates[first])
-            ),
-        ));
-    }
-    Ok(())
+    one_kind_each("inventory.plate", &plates)
 }
 
 /// Refuses a name holding control characters (an escape sequence, a bell): names are shown
