@@ -13,6 +13,7 @@ pub mod deck;
 pub mod divelog;
 pub mod format;
 pub mod fsutil;
+pub mod geo;
 pub mod html;
 pub mod input;
 pub mod live;

@@ -44,7 +44,7 @@ const LAYERS: &[(&str, &[&str])] = &[
     (
         "data",
         &[
-            "mission", "divelog", "fsutil", "input", "html", "messages", "format", "rebase",
+            "mission", "divelog", "fsutil", "input", "html", "messages", "format", "rebase", "geo",
         ],
     ),
 ];
