@@ -4,38 +4,86 @@
 use super::{CalibratedColumn, Report, check_lines_beside, summary_line};
 use crate::format::{TEXT_WIDTH, with_unit as opt, wrap};
 
-/// The text summary of `simulate`.
+/// The text summary of `simulate`: the header, the figures, the calibrated model beside them,
+/// the checks and their verdict, the deck and the Monte Carlo.
 pub fn text(r: &Report) -> String {
+    let mut lines = header_lines(r);
+    lines.push(String::new());
+    lines.extend(row_lines(&figure_rows(r)));
+    if let Some(c) = &r.calibrated {
+        lines.push(String::new());
+        lines.extend(beside_table(r, c));
+    }
+    lines.push(String::new());
+    lines.push("Checks".to_string());
+    lines.extend(
+        check_lines_beside(&r.checks, r.calibrated.as_ref())
+            .into_iter()
+            .map(|l| format!("  {l}")),
+    );
+    lines.push(summary_line(&r.checks));
+    if let Some(c) = &r.calibrated {
+        lines.extend(c.footer_lines());
+    }
+    if let Some(deck) = &r.deck {
+        lines.extend(crate::deck::text_block(deck));
+    }
+    if let Some(mc) = &r.monte_carlo {
+        lines.extend(monte_carlo_lines(mc));
+    }
     let mut out = String::new();
-    let mut line = |s: String| {
-        out.push_str(&s);
+    for l in lines {
+        out.push_str(&l);
         out.push('\n');
-    };
-    // A long mission name or path goes on under itself, so that the lines keep to the width.
-    for (i, l) in wrap(
+    }
+    out
+}
+
+/// The mission, depth and design lines; a long mission name or path goes on under itself, so
+/// that the lines keep to the width.
+fn header_lines(r: &Report) -> Vec<String> {
+    let mut out: Vec<String> = wrap(
         &format!("{} ({})", r.mission, r.mission_file),
         "",
         TEXT_WIDTH - 10,
     )
     .into_iter()
     .enumerate()
-    {
-        line(format!(
+    .map(|(i, l)| {
+        format!(
             "{:<10}{}",
             if i == 0 { "Mission" } else { "" },
             l.trim_start()
-        ));
-    }
-    line(format!("Depth     {:.0} m", r.depth_m));
-    line(format!(
+        )
+    })
+    .collect();
+    out.push(format!("Depth     {:.0} m", r.depth_m));
+    out.push(format!(
         "Design    {} spheres, ballast {:.1} kg, plate {:.2} m²",
         r.spheres, r.ballast_kg, r.plate_area_m2
     ));
-    line(String::new());
-    let varying = r.surface_density_kg_m3 != r.seabed_density_kg_m3
-        || r.surface_net_weight_kg != r.net_weight_kg;
+    out
+}
+
+/// Whether the water's density or the net weight changes on the way down (a cast or a
+/// density profile): the figures then say where they hold.
+fn varying(r: &Report) -> bool {
+    r.surface_density_kg_m3 != r.seabed_density_kg_m3 || r.surface_net_weight_kg != r.net_weight_kg
+}
+
+/// The figures as (label, value) rows: the water and net weight, then the descent, the ascent,
+/// the surfacing and the drift.
+fn figure_rows(r: &Report) -> Vec<(&'static str, String)> {
+    let mut rows = weight_rows(r);
+    rows.extend(descent_rows(r));
+    rows.extend(surfacing_rows(r));
+    rows
+}
+
+/// The water and the net weight in it.
+fn weight_rows(r: &Report) -> Vec<(&'static str, String)> {
     let mut rows = Vec::new();
-    if varying {
+    if varying(r) {
         rows.push((
             "Water",
             format!(
@@ -60,7 +108,13 @@ pub fn text(r: &Report) -> String {
             format!("{:.2} kg ({:.1} N down)", r.net_weight_kg, r.net_force_n),
         ));
     }
-    rows.extend([
+    rows
+}
+
+/// Drag, terminal velocity, descent times, landing velocity, subsidence and the ascent.
+fn descent_rows(r: &Report) -> Vec<(&'static str, String)> {
+    let varying = varying(r);
+    vec![
         (
             "Drag",
             format!(
@@ -114,7 +168,12 @@ pub fn text(r: &Report) -> String {
                 ),
             },
         ),
-    ]);
+    ]
+}
+
+/// The surfacing time and the drift of the landing and surfacing points, where known.
+fn surfacing_rows(r: &Report) -> Vec<(&'static str, String)> {
+    let mut rows = Vec::new();
     if let Some(h) = r.release_after_h {
         rows.push((
             "Surfaces",
@@ -142,45 +201,24 @@ pub fn text(r: &Report) -> String {
             rows.push(("", format!("({dd:.0} m, {bd:03.0}° from the drop)")));
         }
     }
-    // A value wider than the column goes on, under itself, on the next lines.
+    rows
+}
+
+/// The rows as lines, labels in a column of 26; a value wider than its column goes on, under
+/// itself, on the next lines.
+fn row_lines(rows: &[(&str, String)]) -> Vec<String> {
+    let mut out = Vec::new();
     for (label, value) in rows {
         if value.chars().count() <= TEXT_WIDTH - 26 {
-            line(format!("{label:<26}{value}"));
+            out.push(format!("{label:<26}{value}"));
             continue;
         }
         for (i, l) in wrap(&value, "", TEXT_WIDTH - 26).into_iter().enumerate() {
-            line(format!(
+            out.push(format!(
                 "{:<26}{}",
                 if i == 0 { label } else { "" },
                 l.trim_start()
             ));
-        }
-    }
-    if let Some(c) = &r.calibrated {
-        line(String::new());
-        for l in beside_table(r, c) {
-            line(l);
-        }
-    }
-    line(String::new());
-    line("Checks".to_string());
-    for l in check_lines_beside(&r.checks, r.calibrated.as_ref()) {
-        line(format!("  {l}"));
-    }
-    line(summary_line(&r.checks));
-    if let Some(c) = &r.calibrated {
-        for l in c.footer_lines() {
-            line(l);
-        }
-    }
-    if let Some(deck) = &r.deck {
-        for l in crate::deck::text_block(deck) {
-            line(l);
-        }
-    }
-    if let Some(mc) = &r.monte_carlo {
-        for l in monte_carlo_lines(mc) {
-            line(l);
         }
     }
     out
