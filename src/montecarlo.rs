@@ -30,6 +30,8 @@ use crate::physics::ascent;
 use crate::physics::dive::{self, DepthGrid, WeightLaw};
 use crate::physics::{Model, lander};
 
+pub mod verdict;
+
 /// Samples per random stream.
 pub const CHUNK: usize = 256;
 /// Most samples accepted: a run holds every sample's figures ([`BYTES_PER_SAMPLE`]), so the
@@ -84,6 +86,8 @@ pub struct FailureProbability {
     pub subsidence: f64,
     /// Lift not positive somewhere on the way up after release.
     pub rises: f64,
+    /// Any of the four above: the fraction of dives in which at least one check fails.
+    pub any: f64,
 }
 
 /// Arrival time at one depth: the band around the descent curve.
@@ -428,7 +432,9 @@ pub fn run_with_progress(
 fn summarise(p: &Prepared, outcomes: &[Outcome], options: &Options) -> MonteCarlo {
     let n = outcomes.len();
     let (mut f_sinks, mut f_time, mut f_sub, mut f_rise) = (0usize, 0usize, 0usize, 0usize);
+    let mut f_any = 0usize;
     for o in outcomes {
+        let before = f_sinks + f_time + f_sub + f_rise;
         if !o.sinks {
             f_sinks += 1;
         }
@@ -446,6 +452,9 @@ fn summarise(p: &Prepared, outcomes: &[Outcome], options: &Options) -> MonteCarl
         }
         if !o.ascent_time_s.is_finite() {
             f_rise += 1;
+        }
+        if f_sinks + f_time + f_sub + f_rise > before {
+            f_any += 1;
         }
     }
     // One column at a time through one reused buffer (8 bytes a sample).
@@ -509,6 +518,7 @@ fn summarise(p: &Prepared, outcomes: &[Outcome], options: &Options) -> MonteCarl
             descent_time: frac(f_time),
             subsidence: frac(f_sub),
             rises: frac(f_rise),
+            any: frac(f_any),
         },
         band,
     }

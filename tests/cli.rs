@@ -51,7 +51,10 @@ fn simulate_text_is_a_readable_summary() {
     assert!(out.contains("Terminal velocity         0.579 m/s"), "{out}");
     assert!(out.contains("Descent time (steady)     2.46 h"), "{out}");
     assert!(out.contains("✓ PASS  descent time"), "{out}");
-    assert!(out.contains("READY: all 3 checks pass"), "{out}");
+    assert!(
+        out.contains("READY: all checks pass (the mission declares no uncertainty)"),
+        "{out}"
+    );
 }
 
 #[test]
@@ -168,11 +171,15 @@ fn check_json_and_csv() {
     assert_eq!(code, 1);
     let v: serde_json::Value = serde_json::from_str(&out).expect("json");
     assert_eq!(v["feasible"], false);
+    assert_eq!(v["verdict"], "fails");
     assert_eq!(v["checks"][1]["pass"], false);
     let (code, out, _) = run(&["check", "--format", "csv"]);
     assert_eq!(code, 0);
     let lines: Vec<&str> = out.lines().collect();
-    assert_eq!(lines[0], "name,value,limit,margin,pass,unit");
+    assert_eq!(
+        lines[0],
+        "name,value,limit,margin,pass,unit,failure_probability"
+    );
     assert_eq!(lines.len(), 4);
     assert!(lines[2].starts_with("descent_time,"));
 }

@@ -87,11 +87,16 @@ fn check_shows_the_calibrated_column_and_whether_the_verdict_would_differ() {
             && calibrated.ends_with("margin -16.6 mm"),
         "{out}"
     );
-    assert!(out.contains("READY: all 3 checks pass"), "{out}");
+    assert!(
+        out.contains("\nREADY: all checks pass (the mission declares no uncertainty)\n"),
+        "{out}"
+    );
     assert!(
         words.contains(
-            "verdict from the mission's model; calibrated model: NOT READY (subsidence fails): \
-             the verdict would differ"
+            "This verdict follows the mission's model, the one the mission file declares; the \
+             model calibrated to sea-trial-2021.csv, drag scale 0.4507, fitted to one logged \
+             dive and not adopted by the mission, would give NOT READY: 1 check fails \
+             (subsidence)."
         ),
         "{out}"
     );
@@ -408,4 +413,99 @@ fn check_and_simulate_fit_an_80_column_terminal() {
             );
         }
     }
+}
+
+/// The sea-water mission at 412 kg: every check passes by a hair (2.99 h of 3), but half the
+/// Monte Carlo's dives take longer than 3 h.
+const AT_RISK: [&str; 4] = [
+    "check",
+    "missions/western-pacific-2021-seawater.toml",
+    "--ballast",
+    "412",
+];
+
+#[test]
+fn a_design_whose_checks_pass_but_whose_dives_often_fail_is_at_risk_and_check_exits_1() {
+    let (code, out, err) = run(&AT_RISK);
+    assert_eq!(code, 1, "{out}{err}");
+    assert!(
+        out.contains("✓ PASS  descent time             2.99 h"),
+        "{out}"
+    );
+    assert!(
+        out.contains(
+            "\nAT RISK: the descent takes longer than 3 h in 49.4 % of dives (5 % allowed)\n"
+        ),
+        "{out}"
+    );
+    assert!(!out.contains("\nREADY"), "{out}");
+    // The calibrated model lands in 1.56 h: it would give READY, and the line says which
+    // verdict is given and why.
+    let words = out.split_whitespace().collect::<Vec<_>>().join(" ");
+    assert!(
+        words.contains(
+            "This verdict follows the mission's model, the one the mission file declares; the \
+             model calibrated to sea-trial-2021.csv, weight trim +72.3 kg, fitted to one logged \
+             dive and not adopted by the mission, would give READY"
+        ),
+        "{out}"
+    );
+    let mut args = AT_RISK.to_vec();
+    args.extend(["--format", "json"]);
+    let v = json(&args);
+    assert_eq!(v["verdict"], "at_risk");
+    assert_eq!(v["feasible"], true, "the checks themselves pass");
+    assert_eq!(v["max_failure_probability"], 0.05);
+    assert_eq!(v["verdict_samples"], 10000);
+    let p = v["failure_probability"]
+        .as_f64()
+        .expect("failure_probability");
+    assert!((p - 0.494).abs() < 0.001, "{p}");
+    let checks = v["checks"].as_array().expect("checks");
+    assert_eq!(checks[1]["name"], "descent_time");
+    assert_eq!(checks[1]["failure_probability"], p);
+    assert_eq!(checks[0]["failure_probability"], 0.0);
+    assert_eq!(checks[2]["failure_probability"], 0.0);
+    assert_eq!(v["rises_failure_probability"], 0.0);
+    assert_eq!(v["calibrated"]["verdict"], "ready");
+    assert_eq!(v["calibrated"]["verdict_differs"], true);
+    // Seeded: the same figures on every run.
+    assert_eq!(json(&args)["failure_probability"], v["failure_probability"]);
+}
+
+#[test]
+fn the_mission_key_sets_the_threshold_and_is_range_checked() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let text = std::fs::read_to_string("missions/western-pacific-2021-seawater.toml")
+        .expect("shipped mission");
+    let at = |limit: &str| {
+        let path = dir.path().join(format!("m{limit}.toml"));
+        // Without its dive log (the path is relative to the shipped file): the verdict needs
+        // none.
+        let body = text
+            .replace(
+                "max_failure_probability = 0.05",
+                &format!("max_failure_probability = {limit}"),
+            )
+            .replace(
+                "dive_logs = [\"../assets/logs/sea-trial-2021.csv\"]",
+                "dive_logs = []",
+            );
+        assert_ne!(body, text, "the key is in the shipped mission");
+        std::fs::write(&path, body).expect("write");
+        let p = path.to_string_lossy().into_owned();
+        let (code, out, err) = run(&["check", &p, "--ballast", "412", "--format", "json"]);
+        (code, out, err)
+    };
+    let (code, out, err) = at("0.6");
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("json");
+    assert_eq!(v["verdict"], "ready");
+    assert_eq!(v["max_failure_probability"], 0.6);
+    let (code, _, err) = at("1.5");
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("limits.max_failure_probability") && err.contains("1.5"),
+        "{err}"
+    );
 }

@@ -130,14 +130,6 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode, CliError> {
         args.trace_interval,
         args.release_after,
     )?;
-    if let Some(m) = &miss {
-        let a = crate::physics::assess(
-            &crate::physics::Model::new(&resolved.mission),
-            &resolved.design,
-            resolved.depth_m,
-        );
-        report.calibrated = output::calibrated_column(&resolved, m, &a);
-    }
     if let Some(samples) = args.monte_carlo {
         let options = montecarlo::Options {
             samples,
@@ -164,6 +156,17 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode, CliError> {
         }
         report.monte_carlo = Some(mc);
     }
+    // The verdict takes the Monte Carlo asked for, else runs its own.
+    let deck_ready = report
+        .deck
+        .as_ref()
+        .is_none_or(crate::deck::DesignDeck::feasible);
+    let verdict = output::verdict_of(&resolved, deck_ready, report.monte_carlo.as_ref());
+    output::with_probabilities(&mut report.checks, &verdict);
+    if let Some(m) = &miss {
+        report.calibrated = output::calibrated_column(&resolved, m, &verdict, deck_ready);
+    }
+    report.verdict = Some(output::VerdictKeys::from(&verdict));
     let mut to_stderr = false;
     if let Some(path) = &args.trace {
         let csv = trace_csv(&descent).map_err(|e| CliError::Output(e.to_string()))?;

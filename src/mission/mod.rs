@@ -25,13 +25,19 @@ impl Mission {
     /// optional `[water]`, `[buoyancy]`, `[ascent]` and `[current]` tables count only when
     /// present, so a paper mission keeps its fingerprint; `[uncertainty]` never counts.
     pub fn model_fingerprint(&self) -> String {
+        // The failure-probability threshold judges a Monte Carlo; it changes no prediction and
+        // no Pareto set, so it stays out of the fingerprint.
+        let limits = schema::Limits {
+            max_failure_probability: None,
+            ..self.limits.clone()
+        };
         let mut model = serde_json::json!({
             "lander": self.lander,
             "drag": self.drag,
             "subsidence": self.subsidence,
             "environment": self.environment,
             "depth_m": self.site.depth_m,
-            "limits": self.limits,
+            "limits": limits,
             "search": {
                 "spheres": [self.search.spheres_min, self.search.spheres_max],
                 "ballast_kg": [self.search.ballast_min_kg, self.search.ballast_max_kg],

@@ -275,6 +275,24 @@ pub struct Limits {
     /// (schema 2; default 1).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub depth_rating_safety_factor: Option<f64>,
+    /// Largest acceptable fraction of dives, by the Monte Carlo over `[uncertainty]`, in which
+    /// some check fails; a design whose checks all pass is READY only at or below it, else AT
+    /// RISK (dimensionless, 0–1; default
+    /// [`DEFAULT_MAX_FAILURE_PROBABILITY`](Limits::DEFAULT_MAX_FAILURE_PROBABILITY)).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_failure_probability: Option<f64>,
+}
+
+impl Limits {
+    /// The failure probability a READY design may have when the mission does not say: 5 %
+    /// of dives, the usual one-in-twenty risk accepted for a single deployment.
+    pub const DEFAULT_MAX_FAILURE_PROBABILITY: f64 = 0.05;
+
+    /// The mission's largest acceptable failure probability, or the default.
+    pub fn failure_probability_limit(&self) -> f64 {
+        self.max_failure_probability
+            .unwrap_or(Self::DEFAULT_MAX_FAILURE_PROBABILITY)
+    }
 }
 
 /// Decision space and optimiser settings (Sec. 5, Appendix B).

@@ -337,6 +337,14 @@ fn site_design_and_limits(m: &Mission) -> Result<(), FieldError> {
         Some((SUBSIDENCE_MM.1, false)),
         "mm",
     )?;
+    if let Some(p) = m.limits.max_failure_probability {
+        within(
+            "limits.max_failure_probability",
+            p,
+            (0.0, 1.0),
+            "(a fraction of dives: 0.05 is 5 %)",
+        )?;
+    }
     Ok(())
 }
 

@@ -4,7 +4,9 @@ use serde::Serialize;
 
 use super::super::args::Resolved;
 use crate::format::{TEXT_WIDTH, signed, with_unit as opt, wrap};
-use crate::physics::{Assessment, Check};
+use crate::montecarlo::MonteCarlo;
+use crate::montecarlo::verdict::{self, Kind, Verdict};
+use crate::physics::Check;
 
 /// One check as printed.
 #[derive(Debug, Clone, Serialize)]
@@ -21,6 +23,9 @@ pub struct CheckRow {
     pub pass: bool,
     /// Unit of value, limit and margin.
     pub unit: &'static str,
+    /// Fraction of the verdict's Monte Carlo dives failing it, 0–1 (left out without one).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub failure_probability: Option<f64>,
 }
 
 impl From<&Check> for CheckRow {
@@ -32,6 +37,7 @@ impl From<&Check> for CheckRow {
             margin: c.margin,
             pass: c.pass,
             unit: c.kind.unit(),
+            failure_probability: None,
         }
     }
 }
@@ -88,17 +94,26 @@ pub struct CalibratedColumn {
     pub checks: Vec<CheckRow>,
     /// Whether every check passes with the calibrated model.
     pub feasible: bool,
-    /// Whether that differs from the mission's model's verdict (which is the one given).
+    /// The calibrated model's verdict, with its own Monte Carlo (`ready`, `at_risk`, …).
+    pub verdict: Kind,
+    /// The calibrated model's verdict in words.
+    pub verdict_line: String,
+    /// Whether it differs from the mission's model's verdict (which is the one given).
     pub verdict_differs: bool,
+    /// When it differs: which verdict is given and why, and the calibrated one.
+    #[serde(skip)]
+    follows: Option<String>,
 }
 
 impl CalibratedColumn {
     /// The column for `design` from the miss and the calibrated prediction beside it
-    /// ([`crate::calibrate::miss::beside`]); `mission` is the mission's model's assessment.
+    /// ([`crate::calibrate::miss::beside`]); `given` is the mission's model's verdict and
+    /// `calibrated` the calibrated model's.
     pub fn new(
         miss: &crate::calibrate::miss::LogMiss,
         beside: &crate::calibrate::miss::Beside,
-        mission_assessment: &Assessment,
+        given: &Verdict,
+        calibrated: Verdict,
         shipped_mission: Option<&'static str>,
     ) -> Option<Self> {
         let c = miss.calibrated.as_ref()?;
@@ -126,7 +141,10 @@ impl CalibratedColumn {
             subsidence_mm: a.steady.subsidence_mm,
             checks: a.checks.iter().map(CheckRow::from).collect(),
             feasible: a.feasible(),
-            verdict_differs: beside.verdict_differs(mission_assessment),
+            verdict: calibrated.kind,
+            verdict_differs: given.kind != calibrated.kind,
+            follows: verdict::follows_line(given, &calibrated, &beside.label),
+            verdict_line: calibrated.line,
         })
     }
 
@@ -153,28 +171,15 @@ impl CalibratedColumn {
         ))
     }
 
-    /// The verdict sentence after the summary line: the verdict is the mission's model's, and
-    /// whether the calibrated model would give another.
-    pub fn verdict_line(&self) -> String {
-        let failed: Vec<&str> = self
-            .checks
-            .iter()
-            .filter(|c| !c.pass)
-            .map(|c| check_label(c.name))
-            .collect();
-        let calibrated = if failed.is_empty() {
-            "READY".to_string()
-        } else {
-            format!("NOT READY ({} fails)", failed.join(", "))
-        };
-        format!(
-            "verdict from the mission's model; calibrated model: {calibrated}{}",
-            if self.verdict_differs {
-                ": the verdict would differ"
-            } else {
-                ", the same verdict"
-            }
-        )
+    /// The sentence after the verdict: which verdict is given and why, and the calibrated
+    /// model's where it differs; else that the calibrated model gives the same.
+    pub fn follows_line(&self) -> String {
+        self.follows.clone().unwrap_or_else(|| {
+            format!(
+                "The verdict follows the mission's model; the model {} gives the same verdict.",
+                self.label
+            )
+        })
     }
 
     /// Where the calibrated mission is, when one is shipped: a line to print.
@@ -184,10 +189,10 @@ impl CalibratedColumn {
     }
 
     /// The lines after the summary line, indented and wrapped to [`TEXT_WIDTH`]: the
-    /// [verdict sentence](Self::verdict_line) and, when one is shipped, the
+    /// [verdict sentence](Self::follows_line) and, when one is shipped, the
     /// [calibrated mission](Self::shipped_line).
     pub fn footer_lines(&self) -> Vec<String> {
-        let mut out = wrap(&self.verdict_line(), "  ", TEXT_WIDTH);
+        let mut out = wrap(&self.follows_line(), "  ", TEXT_WIDTH);
         if let Some(l) = self.shipped_line() {
             out.extend(wrap(&l, "  ", TEXT_WIDTH));
         }
@@ -196,27 +201,69 @@ impl CalibratedColumn {
 }
 
 /// The calibrated column for the resolved design, where `miss` has a calibration: the
-/// calibrated prediction ([`crate::calibrate::miss::beside`]) beside `mission_assessment`.
+/// calibrated prediction ([`crate::calibrate::miss::beside`]) and its verdict, with its own
+/// Monte Carlo, beside `given`, the mission's model's verdict; `deck_ready` as for that one.
 pub fn calibrated_column(
     r: &Resolved,
     miss: &crate::calibrate::miss::LogMiss,
-    mission_assessment: &Assessment,
+    given: &Verdict,
+    deck_ready: bool,
 ) -> Option<CalibratedColumn> {
     let beside = crate::calibrate::miss::beside(miss, &r.design, r.depth_m, 10.0)?;
+    let model = &miss.calibrated.as_ref()?.model;
+    let calibrated = verdict::judge_design(model, &r.design, r.depth_m, deck_ready, None);
     CalibratedColumn::new(
         miss,
         &beside,
-        mission_assessment,
+        given,
+        calibrated,
         crate::calibrate::miss::shipped_calibrated(&r.mission),
     )
 }
 
-/// The words for a check's name in text output.
-fn check_label(name: &str) -> &'static str {
-    match name {
-        "sinks" => "net weight in water",
-        "descent_time" => "descent time",
-        _ => "subsidence",
+/// The verdict of the resolved design by the mission's model, with the Monte Carlo `mc`, or
+/// without one the verdict's own ([`verdict::monte_carlo`]); `deck_ready` true without a
+/// buoyancy budget.
+pub fn verdict_of(r: &Resolved, deck_ready: bool, mc: Option<&MonteCarlo>) -> Verdict {
+    let model = crate::physics::Model::new(&r.mission);
+    verdict::judge_design(&model, &r.design, r.depth_m, deck_ready, mc)
+}
+
+/// The check rows with each one's failure probability from `v`'s Monte Carlo.
+pub fn with_probabilities(rows: &mut [CheckRow], v: &Verdict) {
+    for row in rows {
+        row.failure_probability = v.probability_of(row.name);
+    }
+}
+
+/// The verdict's keys in a command's JSON, beside its checks.
+#[derive(Debug, Clone, Serialize)]
+pub struct VerdictKeys {
+    /// `ready`, `at_risk`, `fails`, `never_lands`, `does_not_rise` or `deck_not_ready`.
+    pub verdict: Kind,
+    /// The verdict in words.
+    pub verdict_line: String,
+    /// Fraction of the Monte Carlo's dives in which some check fails; null without a Monte
+    /// Carlo (no uncertainty declared).
+    pub failure_probability: Option<f64>,
+    /// The most a READY design may have (`limits.max_failure_probability`).
+    pub max_failure_probability: f64,
+    /// Fraction of the dives that do not rise after release.
+    pub rises_failure_probability: Option<f64>,
+    /// Samples of the verdict's Monte Carlo; null without one.
+    pub verdict_samples: Option<usize>,
+}
+
+impl From<&Verdict> for VerdictKeys {
+    fn from(v: &Verdict) -> Self {
+        VerdictKeys {
+            verdict: v.kind,
+            verdict_line: v.line.clone(),
+            failure_probability: v.failure_probability,
+            max_failure_probability: v.max_failure_probability,
+            rises_failure_probability: v.probability_of("rises"),
+            verdict_samples: v.samples,
+        }
     }
 }
 
@@ -297,12 +344,8 @@ pub fn floats_words(net_weight_kg: Option<f64>) -> &'static str {
     }
 }
 
-/// One line summarising the checks: `READY: all 3 checks pass` or `NOT READY: 2 checks fail`.
-pub fn summary_line(checks: &[CheckRow]) -> String {
-    let failed = checks.iter().filter(|c| !c.pass).count();
-    match failed {
-        0 => format!("READY: all {} checks pass", checks.len()),
-        1 => "NOT READY: 1 check fails".to_string(),
-        n => format!("NOT READY: {n} checks fail"),
-    }
+/// The verdict's lines under the checks, wrapped to [`TEXT_WIDTH`]:
+/// `AT RISK: the descent takes longer than 3 h in 49.4 % of dives (5 % allowed)`.
+pub fn verdict_lines(v: &VerdictKeys) -> Vec<String> {
+    wrap(&v.verdict_line, "", TEXT_WIDTH)
 }

@@ -12,8 +12,8 @@ mod text;
 mod write;
 
 pub use checks::{
-    CalibratedColumn, CheckRow, LogDive, calibrated_column, check_lines, check_lines_beside,
-    floats_words, summary_line,
+    CalibratedColumn, CheckRow, LogDive, VerdictKeys, calibrated_column, check_lines,
+    check_lines_beside, floats_words, verdict_lines, verdict_of, with_probabilities,
 };
 pub use report::{Report, build, build_with, csv};
 pub use text::{beside_table, monte_carlo_lines, text};

@@ -3,7 +3,7 @@
 use serde::Serialize;
 
 use super::super::args::Resolved;
-use super::{CalibratedColumn, CheckRow};
+use super::{CalibratedColumn, CheckRow, VerdictKeys};
 use crate::physics::{self, Assessment, Descent, Outcome};
 
 /// The full result for one design.
@@ -91,6 +91,10 @@ pub struct Report {
     /// The model calibrated to the mission's dive log, where the mission's model misses it.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub calibrated: Option<CalibratedColumn>,
+    /// The verdict: the checks and the Monte Carlo's failure probability against the limit
+    /// (`verdict`, `verdict_line`, `failure_probability`, … in JSON).
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub verdict: Option<VerdictKeys>,
 }
 
 /// Assesses and simulates the resolved design; a result that is not finite and physical is
@@ -202,6 +206,7 @@ fn report(
         monte_carlo: None,
         deck,
         calibrated: None,
+        verdict: None,
     }
 }
 

@@ -1,7 +1,7 @@
 //! The text summary of `simulate`: the report's figures, the calibrated model beside them,
 //! the checks and the Monte Carlo.
 
-use super::{CalibratedColumn, Report, check_lines_beside, summary_line};
+use super::{CalibratedColumn, Report, check_lines_beside, verdict_lines};
 use crate::format::{TEXT_WIDTH, with_unit as opt, wrap};
 
 /// The text summary of `simulate`: the header, the figures, the calibrated model beside them,
@@ -21,7 +21,9 @@ pub fn text(r: &Report) -> String {
             .into_iter()
             .map(|l| format!("  {l}")),
     );
-    lines.push(summary_line(&r.checks));
+    if let Some(v) = &r.verdict {
+        lines.extend(verdict_lines(v));
+    }
     if let Some(c) = &r.calibrated {
         lines.extend(c.footer_lines());
     }
