@@ -565,7 +565,7 @@ fn hint_bar_and_log_overlay_are_shown() {
     assert!(!screen.contains("RMS 826 m on"), "{screen}");
     assert!(screen.contains("• dive log "), "{screen}");
     // Beside the verdict, the model calibrated to the log for the design on screen.
-    assert!(screen.contains("≈ calibrated: READY (same)"), "{screen}");
+    assert!(screen.contains("≈ calibrated: passes too"), "{screen}");
     assert!(
         screen.contains("1.65 h · 29.1 mm (drag ×0.4507)"),
         "{screen}"
@@ -605,7 +605,10 @@ fn the_calibrated_verdict_shows_when_it_would_differ() {
     let mut a = seawater_app();
     let screen = text(&drive(&mut a, 80, 24, vec![]));
     assert!(!a.derived.assessment.feasible());
-    assert!(screen.contains("≈ calibrated: READY (differs)"), "{screen}");
+    assert!(
+        screen.contains("≈ calibrated: passes (differs)"),
+        "{screen}"
+    );
 }
 
 /// The title's model word and the simulated landing, min, on the screen.
@@ -989,7 +992,7 @@ fn snapshot_whole_dive_without_the_optional_tables() {
         "uncert.  none: no [uncertainty] table",
         // The checks pane gives its last rows to the calibrated model beside the verdict (the
         // whole dive is in the view beside it).
-        "≈ calibrated: READY (same)",
+        "≈ calibrated: passes too",
     ] {
         assert!(screen.contains(want), "{want:?} missing:\n{screen}");
     }
@@ -1506,7 +1509,7 @@ fn the_map_legend_fits_and_an_empty_map_says_so() {
     assert_eq!(a.view, BodyView::Map);
     let legend = screen
         .lines()
-        .find(|l| l.contains("fails"))
+        .find(|l| l.contains("stale"))
         .expect("the symbols line");
     assert!(
         legend.contains("off map") && legend.contains("stale") && legend.ends_with('│'),

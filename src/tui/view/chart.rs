@@ -85,40 +85,62 @@ fn time_axis<'a>(app: &App, theme: Theme) -> Axis<'a> {
     })
 }
 
-fn legend<'a>(app: &App, theme: Theme, what: &str) -> Vec<Span<'a>> {
-    let mut spans = vec![Span::styled(
-        " ── model ".to_string(),
-        theme.color_style(theme.model()),
-    )];
+/// Whether the dive log is drawn: only on a chart of its own dive's depth (within 1 %), so a
+/// station of another depth never shows a log that runs past its seabed.
+pub fn log_shown(app: &App) -> bool {
+    let site_m = app.mission.site.depth_m;
+    !app.derived.log_depth.is_empty() && (app.derived.logged.1 - site_m).abs() <= 0.01 * site_m
+}
+
+/// The chart's legend, the longest that fits in a pane `width` columns wide: the model, the
+/// Monte Carlo band, the log (whose dive, when another design is on screen) and the marks;
+/// shortened from the end, so it is never cut mid-word (`── model ⠒ p5–p95 • log │ landing`).
+fn legend<'a>(app: &App, theme: Theme, what: &str, width: u16) -> Vec<Span<'a>> {
+    let model = Span::styled(" ── model ".to_string(), theme.color_style(theme.model()));
     let band = !app.derived.band.0.is_empty();
-    if band && what == "dive log" {
-        spans.push(Span::styled(
+    let band_span = (band && what == "dive log").then(|| {
+        Span::styled(
             format!("{BAND_SYMBOL} p5–p95 "),
             theme.color_style(theme.band_line()),
-        ));
-    }
-    if !app.derived.log_depth.is_empty() {
-        // Whose dive the log is, when another design is on screen.
-        let what = if !app.derived.on_log_dive {
-            format!(
-                "log {} kg",
-                crate::tui::app::trim_number(app.derived.logged.0.ballast_kg, 0, 1)
+        )
+    });
+    let log = |long: bool| {
+        log_shown(app).then(|| {
+            // Whose dive the log is, when another design is on screen.
+            let what = if !app.derived.on_log_dive && long {
+                format!(
+                    "log {} kg",
+                    crate::tui::app::trim_number(app.derived.logged.0.ballast_kg, 0, 1)
+                )
+            } else if band || !long {
+                "log".to_string()
+            } else {
+                what.to_string()
+            };
+            Span::styled(
+                format!("{} {what} ", log_symbol(app.options.marker)),
+                theme.color_style(theme.log()),
             )
-        } else if band {
-            "log".to_string()
-        } else {
-            what.to_string()
-        };
-        spans.push(Span::styled(
-            format!("{} {what} ", log_symbol(app.options.marker)),
-            theme.color_style(theme.log()),
-        ));
-    }
-    spans.push(Span::styled(
-        "│ seabed, landing ",
-        theme.color_style(theme.mark()),
-    ));
-    spans
+        })
+    };
+    let marks = |words: &'static str| Span::styled(words, theme.color_style(theme.mark()));
+    let variants: Vec<Vec<Span<'a>>> = [
+        (true, Some("│ seabed, landing ")),
+        (true, Some("│ landing ")),
+        (false, Some("│ landing ")),
+        (false, None),
+    ]
+    .into_iter()
+    .map(|(long, mark)| {
+        let mut v = vec![model.clone()];
+        v.extend(band_span.clone());
+        v.extend(log(long));
+        v.extend(mark.map(marks));
+        v
+    })
+    .chain(std::iter::once(vec![model.clone()]))
+    .collect();
+    fit_title(variants, width)
 }
 
 /// Whose dive the log is, when it is not the design on screen: ` (392 kg dive)`.
@@ -204,14 +226,14 @@ fn depth(frame: &mut Frame, area: Rect, app: &App, theme: Theme) {
             .graph_type(GraphType::Scatter)
             .marker(log_marker(app.options.marker))
             .style(theme.color_style(theme.log()))
-            .data(&d.log_depth),
+            .data(if log_shown(app) { &d.log_depth } else { &[] }),
     );
     // The longest title that fits; the RMS only when it fits (the status line has it too).
     let o = &d.descent.outcome;
     let head = Span::styled(" Depth vs time ", theme.title());
     let mut titles = Vec::new();
     // The RMS belongs to the logged dive: said so when another design is on screen.
-    if let Some(rms) = d.log_rms_m.first() {
+    if let Some(rms) = d.log_rms_m.first().filter(|_| log_shown(app)) {
         titles.push(vec![
             head.clone(),
             Span::raw(format!(
@@ -238,23 +260,23 @@ fn depth(frame: &mut Frame, area: Rect, app: &App, theme: Theme) {
         Span::raw(format!("· {} ", outcome_shorter(o))),
     ]);
     let title = fit_title(titles, area.width);
-    let chart = Chart::new(sets)
-        .block(
-            super::pane(Line::from(title), false, theme)
-                .title_bottom(Line::from(legend(app, theme, "dive log")).right_aligned()),
-        )
-        .x_axis(time_axis(app, theme))
-        .y_axis(
-            Axis::default()
-                .bounds([-depth_m * 1.04, 0.0])
-                .style(theme.dim())
-                .labels(vec![
-                    Line::from(format!("{depth_m:.0} m")),
-                    Line::from(format!("{:.0}", depth_m / 2.0)),
-                    Line::from("0"),
-                ]),
-        )
-        .legend_position(None);
+    let chart =
+        Chart::new(sets)
+            .block(super::pane(Line::from(title), false, theme).title_bottom(
+                Line::from(legend(app, theme, "dive log", area.width)).right_aligned(),
+            ))
+            .x_axis(time_axis(app, theme))
+            .y_axis(
+                Axis::default()
+                    .bounds([-depth_m * 1.04, 0.0])
+                    .style(theme.dim())
+                    .labels(vec![
+                        Line::from(format!("{depth_m:.0} m")),
+                        Line::from(format!("{:.0}", depth_m / 2.0)),
+                        Line::from("0"),
+                    ]),
+            )
+            .legend_position(None);
     frame.render_widget(chart, area);
 }
 
@@ -286,7 +308,7 @@ fn velocity(frame: &mut Frame, area: Rect, app: &App, theme: Theme) {
             .graph_type(GraphType::Scatter)
             .marker(log_marker(app.options.marker))
             .style(theme.color_style(theme.log()))
-            .data(&d.log_velocity),
+            .data(if log_shown(app) { &d.log_velocity } else { &[] }),
     );
     let o = &d.descent.outcome;
     let what = |short: bool| match land {
@@ -313,10 +335,9 @@ fn velocity(frame: &mut Frame, area: Rect, app: &App, theme: Theme) {
     );
     let v = d.v_max_m_s;
     let chart = Chart::new(sets)
-        .block(
-            super::pane(Line::from(title), false, theme)
-                .title_bottom(Line::from(legend(app, theme, "dive log mean")).right_aligned()),
-        )
+        .block(super::pane(Line::from(title), false, theme).title_bottom(
+            Line::from(legend(app, theme, "dive log mean", area.width)).right_aligned(),
+        ))
         .x_axis(time_axis(app, theme))
         .y_axis(
             Axis::default()

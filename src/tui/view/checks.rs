@@ -1,11 +1,13 @@
 //! The checks pane: every check with its value, limit and margin, pass or fail as a symbol and
-//! a word, one summary line (`READY` or `N CHECKS FAIL`), then the design's flags in full.
+//! a word, the verdict (`READY`, `AT RISK` with the Monte Carlo's failure probability, or what
+//! fails), then the design's flags in full.
 
 use ratatui::Frame;
 use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Paragraph;
 
+use crate::montecarlo::verdict::{self, Kind, Nominal, Verdict};
 use crate::physics::{Check, CheckKind, Outcome};
 use crate::tui::app::App;
 use crate::tui::theme::{self, Theme};
@@ -91,20 +93,21 @@ pub fn check_head_with_probability(c: &Check, p_fail: f64) -> String {
     format!("{symbol} {word} {name:<13}P(fail) {:>5.1}%", p_fail * 100.0)
 }
 
-/// Beside the verdict, where the model misses its dive log: the calibrated model's verdict
-/// and figures for the design on screen, and whether the verdict would differ (the one shown
-/// above is the model in use's).
+/// Beside the verdict, where the model misses its dive log: whether the calibrated model's
+/// checks pass for the design on screen, its figures, and whether that differs from the checks
+/// of the model in use (whose verdict is the one shown above).
 pub fn calibrated_lines(app: &App) -> Vec<String> {
     let d = &app.derived;
     let Some(c) = &d.calibrated else {
         return Vec::new();
     };
     let a = &c.assessment;
-    let verdict = if a.feasible() { "READY" } else { "NOT READY" };
+    // Its checks only: the calibrated model's own Monte Carlo is `check`'s and the sheet's.
+    let verdict = if a.feasible() { "passes" } else { "fails" };
     let same = if c.verdict_differs(&d.assessment) {
-        "differs"
+        "(differs)"
     } else {
-        "same"
+        "too"
     };
     let figures = match (a.steady.descent_time_h, a.steady.subsidence_mm) {
         (Some(t), Some(sub)) => format!("{t:.2} h · {sub:.1} mm"),
@@ -124,7 +127,7 @@ pub fn calibrated_lines(app: &App) -> Vec<String> {
             )
         });
     vec![
-        format!("≈ calibrated: {verdict} ({same})"),
+        format!("≈ calibrated: {verdict} {same}"),
         format!("  {figures}{fit}"),
     ]
 }
@@ -171,6 +174,54 @@ pub fn summary(failures: usize) -> String {
     }
 }
 
+/// The planner's verdict on the design on screen ([`verdict::judge`]): its checks, whether it
+/// lands and rises, whether the deck is ready, and the keystroke's Monte Carlo.
+pub fn planner_verdict(app: &App) -> Verdict {
+    let d = &app.derived;
+    let m = &app.mission;
+    let deck_ready = crate::deck::design_deck(m, &m.design, m.site.depth_m)
+        .as_ref()
+        .is_none_or(crate::deck::DesignDeck::feasible);
+    let nominal = Nominal {
+        assessment: &d.assessment,
+        lands: d.descent.outcome.landing_time_s().is_some(),
+        rises: d.plan.ascent.rises(),
+        deck_ready,
+    };
+    let mc = match &d.monte_carlo {
+        Some(Ok(mc)) => Some(mc),
+        _ => None,
+    };
+    verdict::judge(m, nominal, mc)
+}
+
+/// The verdict's line in the pane's 34 columns: `✓ READY · P(fail) 1.2% ≤ 5%`,
+/// `✗ AT RISK · P(fail) 48.4% > 5%`, or what stops it (`✗ 1 CHECK FAILS`, `✗ NOT READY ·
+/// never lands`, …).
+pub fn verdict_line(v: &Verdict, failures: usize) -> String {
+    let limit = format!("{}%", trim_percent(v.max_failure_probability));
+    let p = v.failure_probability.map(|p| format!("{:.1}%", p * 100.0));
+    match (v.kind, p) {
+        (Kind::Ready, Some(p)) => format!("{} READY · P(fail) {p} ≤ {limit}", theme::PASS_SYMBOL),
+        (Kind::Ready, None) => format!("{} {}", theme::PASS_SYMBOL, summary(0)),
+        (Kind::AtRisk, p) => format!(
+            "{} AT RISK · P(fail) {} > {limit}",
+            theme::FAIL_SYMBOL,
+            p.unwrap_or_default()
+        ),
+        (Kind::Fails, _) => format!("{} {}", theme::FAIL_SYMBOL, summary(failures)),
+        (Kind::NeverLands, _) => format!("{} NOT READY · never lands", theme::FAIL_SYMBOL),
+        (Kind::DoesNotRise, _) => format!("{} NOT READY · does not rise", theme::FAIL_SYMBOL),
+        (Kind::DeckNotReady, _) => format!("{} NOT READY · deck not ready", theme::FAIL_SYMBOL),
+    }
+}
+
+/// A fraction as a percentage without trailing zeros: `5`, `2.5`.
+fn trim_percent(p: f64) -> String {
+    let s = format!("{:.2}", p * 100.0);
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
 /// Draws the checks pane into `area`.
 pub fn render(frame: &mut Frame, area: Rect, app: &App, theme: Theme) {
     let a = &app.derived.assessment;
@@ -194,17 +245,6 @@ pub fn render(frame: &mut Frame, area: Rect, app: &App, theme: Theme) {
         lines.push(Line::from(Span::styled(head, style)));
         lines.push(Line::from(Span::raw(detail)));
     }
-    let failures = a.failures();
-    let style = if failures == 0 {
-        theme.pass().add_modifier(ratatui::style::Modifier::BOLD)
-    } else {
-        theme.fail()
-    };
-    let mark = if failures == 0 {
-        theme::PASS_SYMBOL
-    } else {
-        theme::FAIL_SYMBOL
-    };
     if let Some(mc) = mc {
         let p = mc.failure_probability.rises;
         let rises = app.derived.plan.ascent.rises();
@@ -218,18 +258,17 @@ pub fn render(frame: &mut Frame, area: Rect, app: &App, theme: Theme) {
             if rises { theme.pass() } else { theme.fail() },
         )));
     }
-    let warning = seabed_warning(app);
-    if failures == 0 && warning.is_some() {
-        lines.push(Line::from(Span::styled(
-            format!("{} NOT READY · never lands", theme::FAIL_SYMBOL),
-            theme.fail(),
-        )));
+    let verdict = planner_verdict(app);
+    let style = if verdict.ready() {
+        theme.pass().add_modifier(ratatui::style::Modifier::BOLD)
     } else {
-        lines.push(Line::from(Span::styled(
-            format!("{mark} {}", summary(failures)),
-            style,
-        )));
-    }
+        theme.fail()
+    };
+    lines.push(Line::from(Span::styled(
+        verdict_line(&verdict, a.failures()),
+        style,
+    )));
+    let warning = seabed_warning(app);
     if let Some(w) = warning {
         lines.push(Line::from(Span::styled(
             format!("{} {w}", theme::FLAG_SYMBOL),
