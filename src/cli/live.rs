@@ -351,11 +351,16 @@ pub fn run(a: &LiveArgs) -> Result<ExitCode, CliError> {
 }
 
 use crate::format::{hms, since_drop};
+use crate::live::position;
 
 /// One readable line per fix (`--format text`).
 pub fn text_line(s: &Session, r: &Report) -> String {
     let mut line = String::new();
     let fix = r.fix.as_ref();
+    let origin = s.origin_of(&r.beacon);
+    let dm = |e: Option<f64>, n: Option<f64>| {
+        position::dm(origin, position::pair(e, n)).map_or_else(String::new, |p| format!(" {p}"))
+    };
     line.push_str(
         &fix.and_then(|f| f.utc_s)
             .map_or_else(|| "--:--:--".into(), |u| format_utc(u)[..8].to_string()),
@@ -371,6 +376,7 @@ pub fn text_line(s: &Session, r: &Report) -> String {
         if let (Some(e), Some(n)) = (f.east_m, f.north_m) {
             line.push_str(&format!("  E {e:6.0} N {n:6.0}"));
         }
+        line.push_str(&dm(f.east_m, f.north_m));
     }
     if let Some((_, why)) = &r.rejected {
         if r.before_drop {
@@ -410,6 +416,7 @@ pub fn text_line(s: &Session, r: &Report) -> String {
         if let Some(el) = e.ellipse {
             line.push_str(&format!(" ±{:.0} m", el.semi_major_m));
         }
+        line.push_str(&dm(e.landing_east_m, e.landing_north_m));
     }
     if let Some(t0) = e.liftoff_t_s {
         line.push_str(&format!("  lift-off T+{}", hms(t0)));
@@ -435,6 +442,7 @@ pub fn text_line(s: &Session, r: &Report) -> String {
         if let (Some(se), Some(sn)) = (e.surface_east_m, e.surface_north_m) {
             line.push_str(&format!(" at E {se:.0} N {sn:.0}"));
         }
+        line.push_str(&dm(e.surface_east_m, e.surface_north_m));
     }
     if let Some(k) = e.ascent_scale {
         line.push_str(&format!("  ascent ×{k:.2}"));
@@ -465,6 +473,13 @@ fn summary_text(s: &session::Summary, dropped: u64, errors: u64) -> String {
         out.push_str(&format!("\n  skipped lines: {}", list(&c.skipped)));
     }
     out.push_str(&format!("\n  state: {}", s.state.word()));
+    if let (Some(lat), Some(lon)) = (s.position.drop_latitude_deg, s.position.drop_longitude_deg) {
+        let drop = crate::geo::format_dm(crate::geo::LatLon {
+            latitude_deg: lat,
+            longitude_deg: lon,
+        });
+        out.push_str(&format!("\n  drop point {drop}"));
+    }
     if let Some(td) = &s.touchdown {
         out.push_str(&format!(
             "\n  touchdown T+{} at {:.0} m, {:.3} m/s, subsidence {:.1} mm (Eq. 12)",
@@ -478,6 +493,14 @@ fn summary_text(s: &session::Summary, dropped: u64, errors: u64) -> String {
         }
     } else if let Some(eta) = s.eta_s {
         out.push_str(&format!("\n  predicted landing {}", since_drop(eta)));
+    }
+    if let Some(p) = s.position.landing() {
+        let what = if s.touchdown.is_some() {
+            "landing point"
+        } else {
+            "predicted landing point"
+        };
+        out.push_str(&format!("\n  {what} {}", crate::geo::format_dm(p)));
     }
     if let Some(t0) = s.liftoff_t_s {
         out.push_str(&format!("\n  lift-off {}", since_drop(t0)));
@@ -499,6 +522,14 @@ fn summary_text(s: &session::Summary, dropped: u64, errors: u64) -> String {
         out.push_str(&format!("\n  {word} {}", since_drop(up)));
         if let (Some(e), Some(n)) = (s.surface_east_m, s.surface_north_m) {
             out.push_str(&format!(", E {e:.0} N {n:.0} m of the drop point"));
+        }
+        if let Some(p) = s.position.surface() {
+            let what = if s.state == State::Surfaced {
+                "surfacing point"
+            } else {
+                "predicted surfacing point"
+            };
+            out.push_str(&format!("\n  {what} {}", crate::geo::format_dm(p)));
         }
     }
     if s.beacons.len() > 1 {

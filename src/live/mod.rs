@@ -15,6 +15,7 @@ pub mod ascent;
 pub mod estimate;
 pub mod nominal;
 pub mod place;
+pub mod position;
 pub mod record;
 pub mod sentence;
 pub mod session;

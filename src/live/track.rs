@@ -243,6 +243,17 @@ impl Track {
         self.last_tod_s
     }
 
+    /// The geographic origin of the track's east and north (the ship's GPS at the drop, or
+    /// the first geographic fix), degrees; `None` when not known or when the fixes come in UTM
+    /// (their east and north are then relative to the first UTM fix, not to this point).
+    pub fn origin(&self) -> Option<crate::geo::LatLon> {
+        if self.utm_origin.is_some() {
+            return None;
+        }
+        let (lat, lon) = self.origin?;
+        crate::geo::LatLon::new(lat, lon).ok()
+    }
+
     /// The ship's last position east and north of the drop point, m, once both are known.
     pub fn ship_en(&self) -> Option<(f64, f64)> {
         let (lat0, lon0) = self.origin?;

@@ -5,6 +5,7 @@ use serde::Serialize;
 
 use super::{Counts, Report, Session, format_utc};
 use crate::live::estimate::{Alarm, Ellipse, State, Touchdown};
+use crate::live::position::Positions;
 
 impl Session {
     /// The end-of-input summary of the followed beacon, with a full calibration of its accepted
@@ -90,7 +91,20 @@ impl Session {
                 .collect(),
             calibrate_drag_scale: calibrate.as_ref().and_then(|r| r.as_ref().ok().copied()),
             calibrate_refused: calibrate.and_then(|r| r.err()),
+            position: Positions::new(
+                self.track().origin(),
+                kept.iter().rev().find_map(|p| p.en),
+                &e,
+            ),
         }
+    }
+
+    /// The geographic origin (the drop point) of the east and north of beacon `id`'s track.
+    pub fn origin_of(&self, id: &str) -> Option<crate::geo::LatLon> {
+        self.dives
+            .iter()
+            .find(|d| d.beacon == id)
+            .and_then(|d| d.track.origin())
     }
 
     /// The UTC time of day of `t_s` since the followed beacon's drop, s, when known.
@@ -156,6 +170,11 @@ impl Session {
             surface_north_m: e.surface_north_m,
             surface_ellipse: e.surface_ellipse,
             alarms: r.alarms.iter().map(Alarm::word).collect(),
+            position: Positions::new(
+                self.origin_of(&r.beacon),
+                fix.and_then(|f| crate::live::position::pair(f.east_m, f.north_m)),
+                e,
+            ),
         }
     }
 }
@@ -236,6 +255,9 @@ pub struct FixRecord {
     pub surface_ellipse: Option<Ellipse>,
     /// Alarm words.
     pub alarms: Vec<&'static str>,
+    /// The same positions in degrees (the ellipses stay in metres).
+    #[serde(flatten)]
+    pub position: Positions,
 }
 
 /// The object printed at the end of input.
@@ -294,6 +316,9 @@ pub struct Summary {
     pub calibrate_drag_scale: Option<f64>,
     /// Why that calibration was refused.
     pub calibrate_refused: Option<String>,
+    /// The drop, the lander's last placed fix, the landing and the surfacing points in degrees.
+    #[serde(flatten)]
+    pub position: Positions,
 }
 
 /// One beacon in the summary.
