@@ -21,7 +21,13 @@ const LAYERS: &[(&str, &[&str])] = &[
     ("faces", &["main", "cli", "tui", "report"]),
     (
         "assembly",
-        &["load", "signals", "live::source", "live::record"],
+        &[
+            "load",
+            "signals",
+            "live::source",
+            "live::record",
+            "live::nmea_udp",
+        ],
     ),
     (
         "work",

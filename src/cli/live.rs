@@ -12,6 +12,7 @@ use clap::{ArgGroup, Args, ValueEnum};
 use super::args::DesignArgs;
 use super::{CliError, EXIT_OK};
 use crate::live::estimate::State;
+use crate::live::nmea_udp::NmeaUdp;
 use crate::live::record::Recording;
 use crate::live::sentence::OperatorEvent;
 use crate::live::session::{self, Report, Session, format_utc, parse_drop_time};
@@ -153,6 +154,11 @@ pub struct LiveArgs {
     /// No colours in the live view (also with a non-empty NO_COLOR).
     #[arg(long)]
     pub no_color: bool,
+    /// Send the lander, its predicted landing point and its predicted surfacing point to a
+    /// chart plotter as NMEA 0183 (`TLL` targets 1-3, a `WPL` waypoint `LANDER UP`), by UDP to
+    /// HOST:PORT; may be given up to 16 times.
+    #[arg(long, value_name = "HOST:PORT")]
+    pub nmea_out: Vec<String>,
 }
 
 /// Arguments of `import-track`.
@@ -246,12 +252,16 @@ pub fn run(a: &LiveArgs) -> Result<ExitCode, CliError> {
         }
         None => (None, None, None),
     };
+    let mut nmea = (!a.nmea_out.is_empty())
+        .then(|| NmeaUdp::open(&a.nmea_out))
+        .transpose()
+        .map_err(CliError::Usage)?;
     let feed = source::start_all(&spec, raw).map_err(CliError::Usage)?;
     let format = match a.format {
         LiveFormat::Tui if std::io::stdout().is_terminal() => {
             let color =
                 super::tui::colors_allowed(a.no_color, std::env::var_os("NO_COLOR").as_deref());
-            return crate::tui::live::run(s, feed, &spec, log, events.take(), color)
+            return crate::tui::live::run(s, feed, &spec, log, events.take(), color, nmea)
                 .map(|()| ExitCode::from(EXIT_OK))
                 .map_err(|e| CliError::Output(format!("live view: {e}")));
         }
@@ -306,6 +316,9 @@ pub fn run(a: &LiveArgs) -> Result<ExitCode, CliError> {
                 let Some(report) = s.line(&bytes) else {
                     continue;
                 };
+                if let Some(n) = nmea.as_mut() {
+                    n.report(&s, &report);
+                }
                 if let (Some(f), Some((log, _))) = (report.fix.as_ref(), log.as_mut())
                     && f.accepted()
                     && s.beacon() == Some(report.beacon.as_str())
@@ -341,10 +354,14 @@ pub fn run(a: &LiveArgs) -> Result<ExitCode, CliError> {
             if let Some(m) = v.as_object_mut() {
                 m.insert("dropped_lines".into(), feed.dropped().into());
                 m.insert("record_write_errors".into(), errors.into());
+                if let Some(n) = &nmea {
+                    m.insert("nmea_sent".into(), n.sent().into());
+                    m.insert("nmea_send_errors".into(), n.errors().into());
+                }
             }
             v.to_string()
         }
-        _ => summary_text(&summary, feed.dropped(), errors),
+        _ => summary_text(&summary, feed.dropped(), errors) + &nmea_text(nmea.as_ref()),
     };
     let _ = writeln!(out, "{text}").and_then(|()| out.flush());
     Ok(ExitCode::from(EXIT_OK))
@@ -449,6 +466,22 @@ pub fn text_line(s: &Session, r: &Report) -> String {
     }
     for alarm in &r.alarms {
         line.push_str(&format!("  {}", alarm.describe()));
+    }
+    line
+}
+
+/// The NMEA-out line of the summary: what was sent where, and the failures.
+fn nmea_text(nmea: Option<&NmeaUdp>) -> String {
+    let Some(n) = nmea else {
+        return String::new();
+    };
+    let mut line = format!("\n  NMEA out: {} sentences to {}", n.sent(), n.describe());
+    if n.errors() > 0 {
+        line.push_str(&format!(
+            "\n  {} NMEA sends failed (last: {})",
+            n.errors(),
+            n.last_error().unwrap_or("?")
+        ));
     }
     line
 }

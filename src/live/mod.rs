@@ -13,6 +13,8 @@
 
 pub mod ascent;
 pub mod estimate;
+pub mod nmea_out;
+pub mod nmea_udp;
 pub mod nominal;
 pub mod place;
 pub mod position;

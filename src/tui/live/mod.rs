@@ -17,6 +17,7 @@ use std::time::{Duration, Instant};
 use crossterm::event::{Event as TermEvent, KeyCode, KeyEventKind, KeyModifiers};
 
 use crate::live::estimate::State;
+use crate::live::nmea_udp::NmeaUdp;
 use crate::live::record::LineFile;
 use crate::live::sentence::OperatorEvent;
 use crate::live::session::Session;
@@ -78,6 +79,8 @@ pub struct LiveView {
     pub others: std::collections::BTreeMap<String, Drawn>,
     /// An operator's event (a key) for the raw log, taken by the loop.
     pub event: Option<OperatorEvent>,
+    /// The chart plotters' NMEA sender (`--nmea-out`), fed every report.
+    pub nmea: Option<NmeaUdp>,
 }
 
 /// The points drawn for one beacon: accepted (t min, depth m), rejected, track (east, north m).
@@ -109,6 +112,7 @@ impl LiveView {
             live: sources.iter().any(SourceSpec::is_live),
             others: std::collections::BTreeMap::new(),
             event: None,
+            nmea: None,
         }
     }
 
@@ -116,6 +120,9 @@ impl LiveView {
     /// (t s, depth m) for the dive-log recording.
     pub fn line(&mut self, bytes: &[u8]) -> Option<(f64, f64)> {
         let report = self.session.line(bytes)?;
+        if let Some(n) = self.nmea.as_mut() {
+            n.report(&self.session, &report);
+        }
         let fix = report.fix.as_ref()?;
         let t = fix.t_s?;
         let point = (t / 60.0, fix.depth_m);
@@ -275,8 +282,10 @@ pub fn run(
     mut log: Option<(LineFile, std::sync::Arc<std::sync::atomic::AtomicU64>)>,
     mut events: Option<LineFile>,
     color: bool,
+    nmea: Option<NmeaUdp>,
 ) -> Result<(), String> {
     let mut app = LiveView::new(session, spec, color);
+    app.nmea = nmea;
     let mut terminal = crate::tui::enter_terminal().map_err(|e| e.to_string())?;
     let (inputs, subscription) = match crate::tui::terminal_inputs() {
         Ok(i) => i,

@@ -218,6 +218,12 @@ fn side(frame: &mut Frame, area: Rect, app: &LiveView) {
             theme.warn(),
         ));
     }
+    if let Some(n) = &app.nmea {
+        feed.push(match n.errors() {
+            0 => Line::from(format!("NMEA out {} sent", n.sent())),
+            e => Line::styled(format!("{FAIL_SYMBOL} NMEA {e} sends failed"), theme.fail()),
+        });
+    }
     if app.record_errors > 0 {
         feed.push(Line::styled(
             format!("{FAIL_SYMBOL} {} writes failed", app.record_errors),
