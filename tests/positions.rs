@@ -89,7 +89,10 @@ fn check_dive(name: &str, plan: &DivePlan) -> [(f64, f64); 2] {
             )
         })
         .collect();
-    assert!(descent.len() > 100 && ascent.len() > 50, "{name}: too few fixes");
+    assert!(
+        descent.len() > 100 && ascent.len() > 50,
+        "{name}: too few fixes"
+    );
     let shares = [share_within(&descent, 100.0), share_within(&ascent, 100.0)];
     eprintln!(
         "{name}: landing point within 100 m at {:.1} % of the fixes after 40 % of the descent \
@@ -199,5 +202,8 @@ fn without_the_ships_gps_the_degrees_are_null_and_the_text_gives_degrees_and_min
     let at = LatLon::new(lat, lon).expect("valid");
     assert!(at.distance_m(surfaced) < 100.0, "{line}");
     assert!(line.chars().count() <= 80, "{line}");
-    assert!(out.contains("\n  drop point 16°57.600'N 134°50.400'E\n"), "{out}");
+    assert!(
+        out.contains("\n  drop point 16°57.600'N 134°50.400'E\n"),
+        "{out}"
+    );
 }
