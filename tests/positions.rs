@@ -207,3 +207,70 @@ fn without_the_ships_gps_the_degrees_are_null_and_the_text_gives_degrees_and_min
         "{out}"
     );
 }
+
+/// The screen of `v` at `w`×`h`, one string per row.
+fn draw(v: &lander::tui::live::LiveView, w: u16, h: u16) -> Vec<String> {
+    use ratatui::{Terminal, backend::TestBackend};
+    let mut t = Terminal::new(TestBackend::new(w, h)).expect("terminal");
+    t.draw(|f| lander::tui::live::view::render(f, v))
+        .expect("draws");
+    let buf = t.backend().buffer().clone();
+    (0..h)
+        .map(|y| (0..w).map(|x| buf[(x, y)].symbol().to_string()).collect())
+        .collect()
+}
+
+#[test]
+fn the_live_view_shows_the_landing_and_surfacing_points_in_degrees_at_80x24() {
+    let m = lander::mission::embedded();
+    let plan = DivePlan::shipped();
+    let feed = whole_dive(&m, &plan).expect("dives");
+    let s = Session::new(&m, &m.design, m.site.depth_m, None).expect("lands");
+    let spec = lander::live::source::SourceSpec::Replay {
+        paths: vec!["whole-dive.nmea".into()],
+        speed: 0.0,
+    };
+    let mut v = lander::tui::live::LiveView::new(s, &[spec], false);
+    let (_, _, _, liftoff_s, surfacing_s) = truth(&plan);
+    let mut lines = feed.lines();
+    // Half-way up: the most lines the side pane ever holds.
+    for l in lines.by_ref() {
+        v.line(l.as_bytes());
+        if v.session
+            .track()
+            .now_s()
+            .is_some_and(|t| t > 0.5 * (liftoff_s + surfacing_s))
+        {
+            break;
+        }
+    }
+    v.last_fix_age_s = Some(0.0);
+    let e = v.session.estimator().estimate().clone();
+    let origin = v
+        .session
+        .track()
+        .origin()
+        .expect("the ship's GPS at the drop");
+    let landing = lander::geo::format_dm(
+        origin.offset_m(e.landing_east_m.unwrap(), e.landing_north_m.unwrap()),
+    );
+    let up = lander::geo::format_dm(
+        origin.offset_m(e.surface_east_m.unwrap(), e.surface_north_m.unwrap()),
+    );
+    let screen = draw(&v, 80, 24);
+    let text = screen.join("\n");
+    for want in [landing.as_str(), up.as_str(), "up at E", "lands E", "Feed"] {
+        assert!(text.contains(want), "{want} missing:\n{text}");
+    }
+    assert!(screen.iter().all(|r| r.chars().count() == 80));
+    // At the end, surfaced: the surfacing point still in degrees and minutes.
+    for l in lines {
+        v.line(l.as_bytes());
+    }
+    let e = v.session.estimator().estimate().clone();
+    let up = lander::geo::format_dm(
+        origin.offset_m(e.surface_east_m.unwrap(), e.surface_north_m.unwrap()),
+    );
+    let text = draw(&v, 80, 24).join("\n");
+    assert!(text.contains("surfaced") && text.contains(&up), "{text}");
+}

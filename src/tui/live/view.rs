@@ -9,7 +9,8 @@
 //! │drag 0.556±0.0005 fit  ││    ⠉⠢⢄⡀                                      │
 //! │v 0.78 m/s  D 26.5 mm  │└──────────────────────────────────────────────┘
 //! │lands E 261 N 206 ±20 m│┌ Plan view (m east, north of the drop) ───────┐
-//! ├ Alarms ───────────────┤│ + drop • track █ landing ⠒ 95 % ellipse      │
+//! │16°57.713'N 134°50.546'E││ + drop • track █ landing ⠒ 95 % ellipse     │
+//! ├ Alarms ───────────────┤│                                              │
 //! │✓ none                 ││                                              │
 //! ├ Feed ─────────────────┤│                                              │
 //! │6.0 fixes/min  last 2 s││                                              │
@@ -26,6 +27,7 @@ use ratatui::widgets::{Axis, Block, Borders, Chart, Clear, Dataset, GraphType, P
 
 use super::{LiveView, Panes};
 use crate::live::estimate::State;
+use crate::live::position;
 use crate::live::session::format_utc;
 use crate::tui::theme::{FAIL_SYMBOL, PASS_SYMBOL, Theme};
 
@@ -142,6 +144,7 @@ fn side(frame: &mut Frame, area: Rect, app: &LiveView) {
     let s = &app.session;
     let e = s.estimator().estimate();
     let now = s.estimator().last_fix_s().unwrap_or(0.0);
+    let origin = s.track().origin();
     let mut landing: Vec<Line> = Vec::new();
     let clock = |t: f64| {
         s.utc_of(t).map_or_else(
@@ -192,6 +195,9 @@ fn side(frame: &mut Frame, area: Rect, app: &LiveView) {
             .ellipse
             .map_or(String::new(), |el| format!(" ±{:.0}", el.semi_major_m));
         landing.push(Line::from(format!("lands E{le:.0} N{ln:.0}{r} m")));
+        if let Some(dm) = position::dm(origin, Some((le, ln))) {
+            landing.push(Line::styled(dm, theme.title()));
+        }
     }
     surfacing(&mut landing, app, &clock, now);
     let alarms = app.alarms();
@@ -294,6 +300,9 @@ fn surfacing(lines: &mut Vec<Line>, app: &LiveView, clock: &dyn Fn(f64) -> Strin
             .surface_ellipse
             .map_or(String::new(), |el| format!(" ±{:.0}", el.semi_major_m));
         lines.push(Line::from(format!("up at E{se:.0} N{sn:.0}{r} m")));
+        if let Some(dm) = position::dm(app.session.track().origin(), Some((se, sn))) {
+            lines.push(Line::styled(dm, theme.title()));
+        }
     }
 }
 
