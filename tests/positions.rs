@@ -274,3 +274,90 @@ fn the_live_view_shows_the_landing_and_surfacing_points_in_degrees_at_80x24() {
     let text = draw(&v, 80, 24).join("\n");
     assert!(text.contains("surfaced") && text.contains(&up), "{text}");
 }
+
+#[test]
+fn the_sheet_gives_the_drop_landing_and_surfacing_points_in_degrees_and_minutes() {
+    let mission = "missions/western-pacific-2021-seawater.toml";
+    let run = |format: &str| {
+        let (code, out, err) = common::run(&[
+            "report",
+            mission,
+            "--format",
+            format,
+            "--monte-carlo",
+            "0",
+            "--drop",
+            "-6.29008,-131.90778",
+        ]);
+        assert_eq!(code, 0, "{err}");
+        out
+    };
+    let md = run("md");
+    let drop = LatLon::new(-6.29008, -131.90778).unwrap();
+    assert!(
+        md.contains("- Drop point (planned): 6°17.405'S 131°54.467'W."),
+        "{md}"
+    );
+    assert!(md.contains("Drop position (planned 6°17.405'S 131°54.467'W)"));
+    // Each point's degrees and minutes agree with its distance and bearing from the drop.
+    for prefix in ["- Landing point: ", "- Surfacing point: "] {
+        let line = md
+            .lines()
+            .find(|l| l.starts_with(prefix))
+            .unwrap_or_else(|| panic!("no {prefix} line"));
+        let (words, dm) = line.rsplit_once(": ").expect("a position after the metres");
+        let dm = dm.trim_end_matches('.');
+        let (lat, lon) = dm.split_once(' ').expect("two coordinates");
+        let at = LatLon::new(
+            lander::geo::parse_dm(lat, lander::geo::Axis::Latitude).expect("lat"),
+            lander::geo::parse_dm(lon, lander::geo::Axis::Longitude).expect("lon"),
+        )
+        .unwrap();
+        // "N m, B° from the drop point": the landing line says it first, the surfacing line
+        // in brackets.
+        let from_drop = words
+            .rsplit_once('(')
+            .map_or(words.trim_start_matches(prefix), |(_, b)| b);
+        let metres: f64 = from_drop
+            .split(" m")
+            .next()
+            .and_then(|m| m.trim().parse().ok())
+            .unwrap_or_else(|| panic!("{line}"));
+        let bearing: f64 = from_drop
+            .split("bearing ")
+            .nth(1)
+            .or_else(|| from_drop.split(", ").nth(1))
+            .and_then(|b| b.split('°').next())
+            .and_then(|b| b.trim().parse().ok())
+            .unwrap_or_else(|| panic!("{line}"));
+        // Three decimals of a minute are 1.85 m; the metres are rounded to 1 m.
+        assert!((drop.distance_m(at) - metres).abs() < 3.0, "{line}");
+        assert!((drop.bearing_deg(at) - bearing).abs() < 1.0, "{line}");
+    }
+    // The manual's excerpt of this very page is what it says.
+    let manual = std::fs::read_to_string("docs/src/sheet.md").expect("the sheet chapter");
+    let shown = manual
+        .split("```text\n- Drop point (planned)")
+        .nth(1)
+        .and_then(|rest| rest.split("```").next())
+        .map(|rest| format!("- Drop point (planned){rest}"))
+        .expect("the manual shows the sheet's position lines");
+    for line in shown.lines() {
+        assert!(
+            md.lines().any(|l| l == line),
+            "manual: `{line}` not on the sheet"
+        );
+    }
+    let html = run("html");
+    assert!(html.contains("Drop point (planned): 6°17.405&#39;S 131°54.467&#39;W."));
+    // Without --drop the sheet has no degrees; a bad one is refused with the range.
+    let (code, out, _) = common::run(&["report", mission, "--format", "md", "--monte-carlo", "0"]);
+    assert_eq!(code, 0);
+    assert!(!out.contains("Drop point (planned)") && !out.contains("°S"));
+    let (code, _, err) = common::run(&["report", "--drop", "12.5,190", "--monte-carlo", "0"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("--drop") && err.contains("-180 to 180"),
+        "{err}"
+    );
+}

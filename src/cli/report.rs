@@ -49,6 +49,11 @@ pub struct ReportArgs {
     /// Seed of the Monte Carlo.
     #[arg(long, value_name = "S", default_value_t = 1, allow_negative_numbers = true, value_parser = super::values::seed)]
     pub seed: u64,
+    /// The planned drop point, LAT,LON in decimal degrees (north and east positive, e.g.
+    /// 16.96,134.84): the sheet then gives the drop, landing and surfacing points in degrees
+    /// and minutes.
+    #[arg(long, value_name = "LAT,LON", allow_hyphen_values = true)]
+    pub drop: Option<String>,
 }
 
 /// Default number of Monte Carlo samples on the sheet.
@@ -60,6 +65,12 @@ pub fn run(args: &ReportArgs) -> Result<ExitCode, CliError> {
         crate::mission::dive::release_after("--release-after", h)
             .map_err(|e| CliError::Usage(e.to_string()))?;
     }
+    let drop = args
+        .drop
+        .as_deref()
+        .map(crate::geo::parse_lat_lon)
+        .transpose()
+        .map_err(|e| CliError::Usage(format!("--drop: {e}")))?;
     // Refuse an impossible output path before any work.
     if let Some(path) = &args.out {
         super::output::check_out("--out", path, args.force)?;
@@ -83,7 +94,9 @@ pub fn run(args: &ReportArgs) -> Result<ExitCode, CliError> {
     sheet.assessment.sane().map_err(CliError::Usage)?;
     let logs = super::calibrate::mission_logs(&r);
     let miss = crate::calibrate::miss::check(&r.mission, &logs);
-    let sheet = sheet.with_logs(&r.mission, &logs, miss.as_ref());
+    let sheet = sheet
+        .with_logs(&r.mission, &logs, miss.as_ref())
+        .with_drop(drop);
     let format = match args.format {
         PageFormat::Html => SheetFormat::Html,
         PageFormat::Md => SheetFormat::Markdown,

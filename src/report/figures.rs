@@ -1,6 +1,7 @@
 //! The sheet's figures as rows of text, shared by the HTML and the Markdown page.
 
 use super::Sheet;
+use crate::geo::format_dm;
 use crate::montecarlo::Percentiles;
 use crate::physics::CheckKind;
 
@@ -285,27 +286,41 @@ pub(super) fn ascent_line(s: &Sheet) -> String {
     )
 }
 
+/// The drift sentences: the landing and surfacing points from the drop point, and with a
+/// planned drop point ([`Sheet::drop`]) each in degrees and decimal minutes.
 pub(super) fn drift_lines(s: &Sheet) -> Vec<String> {
+    let at = |e: f64, n: f64| {
+        s.drop.map_or_else(String::new, |p| {
+            format!(": {}", format_dm(p.offset_m(e, n)))
+        })
+    };
+    let mut v: Vec<String> = s
+        .drop
+        .map(|p| format!("Drop point (planned): {}.", format_dm(p)))
+        .into_iter()
+        .collect();
     match s.plan.drift {
-        None => vec!["No current profile in the mission: drift not estimated.".to_string()],
+        None => v.push("No current profile in the mission: drift not estimated.".to_string()),
         Some(d) => {
-            let mut v = vec![format!(
-                "Landing point: {:.0} m from the drop point, bearing {:03.0}°.",
+            v.push(format!(
+                "Landing point: {:.0} m from the drop point, bearing {:03.0}°{}.",
                 d.landing.distance_m(),
-                d.landing.bearing_deg()
-            )];
+                d.landing.bearing_deg(),
+                at(d.landing.east_m, d.landing.north_m)
+            ));
             if let (Some(up), Some(total)) = (d.surfacing, d.surfacing_from_drop()) {
                 v.push(format!(
-                    "Surfacing point: {:.0} m from the landing point, bearing {:03.0}° ({:.0} m, {:03.0}° from the drop point).",
+                    "Surfacing point: {:.0} m from the landing point, bearing {:03.0}° ({:.0} m, {:03.0}° from the drop point){}.",
                     up.distance_m(),
                     up.bearing_deg(),
                     total.distance_m(),
-                    total.bearing_deg()
+                    total.bearing_deg(),
+                    at(total.east_m, total.north_m)
                 ));
             }
-            v
         }
     }
+    v
 }
 
 /// The crew's checklist: (item, blank to fill in).
@@ -344,7 +359,13 @@ pub(super) fn checklist(s: &Sheet) -> Vec<(String, String)> {
             "enable: ________  release: ________".into(),
         ),
         ("Drop time (UTC)".into(), "____-__-__ __:__:__".into()),
-        ("Drop position".into(), "lat ________  lon ________".into()),
+        (
+            s.drop.map_or_else(
+                || "Drop position".into(),
+                |p| format!("Drop position (planned {})", format_dm(p)),
+            ),
+            "lat ________  lon ________".into(),
+        ),
         (
             "Sign-off".into(),
             "name: ______________  signature: ______________  date/time: ____________".into(),

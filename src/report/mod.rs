@@ -76,6 +76,9 @@ pub struct Sheet {
     pub shipped_calibrated: Option<&'static str>,
     /// Whether the mission declares no `[uncertainty]` (a Monte Carlo then repeats the nominal).
     pub no_uncertainty: bool,
+    /// The planned drop point (`lander report --drop`, a cruise's station), for the landing
+    /// and surfacing points in degrees and minutes.
+    pub drop: Option<crate::geo::LatLon>,
 }
 
 impl Sheet {
@@ -103,6 +106,13 @@ impl Sheet {
             self.shipped_calibrated = miss::shipped_calibrated(mission);
         }
         self.log_miss = log_miss.cloned();
+        self
+    }
+
+    /// Sets the planned drop point, so the sheet gives the drop, landing and surfacing points
+    /// in degrees and minutes.
+    pub fn with_drop(mut self, drop: Option<crate::geo::LatLon>) -> Self {
+        self.drop = drop;
         self
     }
 
@@ -155,6 +165,7 @@ pub fn prepare(
         calibrated: None,
         shipped_calibrated: None,
         no_uncertainty: mission.uncertainty.is_zero(),
+        drop: None,
     })
 }
 
