@@ -9,7 +9,9 @@
 //!
 //! [`sentence`] is the pure parser (ship data); [`track`], [`estimate`] (with [`nominal`],
 //! [`place`], [`ascent`], [`state`]), [`range`] and [`session::Session`] are the pure work;
-//! [`source`] and [`record`] are the thin I/O shells.
+//! [`source`] and [`record`] are the thin I/O shells. For the bridge, [`position`] gives the
+//! positions in degrees and [`nmea_out`] the chart plotters' sentences (pure), which
+//! [`nmea_udp`] sends (a thin shell).
 
 pub mod ascent;
 pub mod estimate;
