@@ -194,7 +194,7 @@ fn without_the_ships_gps_the_degrees_are_null_and_the_text_gives_degrees_and_min
         .lines()
         .find(|l| l.starts_with("  surfacing point "))
         .unwrap_or_else(|| panic!("no surfacing point line:\n{out}"));
-    let dm = line.trim_start_matches("  surfacing point ");
+    let dm = line.trim_start_matches("  surfacing point ").trim();
     let (lat, lon) = dm.split_once(' ').expect("two coordinates");
     let lat = lander::geo::parse_dm(lat, lander::geo::Axis::Latitude).expect("latitude");
     let lon = lander::geo::parse_dm(lon, lander::geo::Axis::Longitude).expect("longitude");
@@ -202,10 +202,12 @@ fn without_the_ships_gps_the_degrees_are_null_and_the_text_gives_degrees_and_min
     let at = LatLon::new(lat, lon).expect("valid");
     assert!(at.distance_m(surfaced) < 100.0, "{line}");
     assert!(line.chars().count() <= 80, "{line}");
-    assert!(
-        out.contains("\n  drop point 16°57.600'N 134°50.400'E\n"),
-        "{out}"
-    );
+    for want in [
+        "\n  drop point      16°57.600'N 134°50.400'E\n",
+        "\n  landing point   16°57.704'N 134°50.546'E\n",
+    ] {
+        assert!(out.contains(want), "{want} not in {out}");
+    }
 }
 
 /// The screen of `v` at `w`×`h`, one string per row.

@@ -506,13 +506,6 @@ fn summary_text(s: &session::Summary, dropped: u64, errors: u64) -> String {
         out.push_str(&format!("\n  skipped lines: {}", list(&c.skipped)));
     }
     out.push_str(&format!("\n  state: {}", s.state.word()));
-    if let (Some(lat), Some(lon)) = (s.position.drop_latitude_deg, s.position.drop_longitude_deg) {
-        let drop = crate::geo::format_dm(crate::geo::LatLon {
-            latitude_deg: lat,
-            longitude_deg: lon,
-        });
-        out.push_str(&format!("\n  drop point {drop}"));
-    }
     if let Some(td) = &s.touchdown {
         out.push_str(&format!(
             "\n  touchdown T+{} at {:.0} m, {:.3} m/s, subsidence {:.1} mm (Eq. 12)",
@@ -526,14 +519,6 @@ fn summary_text(s: &session::Summary, dropped: u64, errors: u64) -> String {
         }
     } else if let Some(eta) = s.eta_s {
         out.push_str(&format!("\n  predicted landing {}", since_drop(eta)));
-    }
-    if let Some(p) = s.position.landing() {
-        let what = if s.touchdown.is_some() {
-            "landing point"
-        } else {
-            "predicted landing point"
-        };
-        out.push_str(&format!("\n  {what} {}", crate::geo::format_dm(p)));
     }
     if let Some(t0) = s.liftoff_t_s {
         out.push_str(&format!("\n  lift-off {}", since_drop(t0)));
@@ -556,15 +541,13 @@ fn summary_text(s: &session::Summary, dropped: u64, errors: u64) -> String {
         if let (Some(e), Some(n)) = (s.surface_east_m, s.surface_north_m) {
             out.push_str(&format!(", E {e:.0} N {n:.0} m of the drop point"));
         }
-        if let Some(p) = s.position.surface() {
-            let what = if s.state == State::Surfaced {
-                "surfacing point"
-            } else {
-                "predicted surfacing point"
-            };
-            out.push_str(&format!("\n  {what} {}", crate::geo::format_dm(p)));
-        }
     }
+    let surfaced = s.state == State::Surfaced;
+    out.push_str(&position::summary_text(
+        &s.position,
+        s.touchdown.is_some(),
+        surfaced,
+    ));
     if s.beacons.len() > 1 {
         let list: Vec<String> = s
             .beacons

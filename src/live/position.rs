@@ -104,6 +104,40 @@ impl Positions {
     pub fn lander(&self) -> Option<LatLon> {
         LatLon::new(self.latitude_deg?, self.longitude_deg?).ok()
     }
+
+    /// The drop point, when known.
+    pub fn drop(&self) -> Option<LatLon> {
+        LatLon::new(self.drop_latitude_deg?, self.drop_longitude_deg?).ok()
+    }
+}
+
+/// The end-of-input summary's position lines in degrees and decimal minutes, labels aligned:
+/// the drop point, the landing point (`predicted` until `landed`) and the surfacing point
+/// (`predicted` until `surfaced`), each after a newline and two spaces; empty when none is
+/// known. At most 52 columns.
+pub fn summary_text(p: &Positions, landed: bool, surfaced: bool) -> String {
+    let landing = if landed {
+        "landing point"
+    } else {
+        "predicted landing point"
+    };
+    let surface = if surfaced {
+        "surfacing point"
+    } else {
+        "predicted surfacing point"
+    };
+    let rows: Vec<(&str, LatLon)> = [
+        ("drop point", p.drop()),
+        (landing, p.landing()),
+        (surface, p.surface()),
+    ]
+    .into_iter()
+    .filter_map(|(what, at)| Some((what, at?)))
+    .collect();
+    let width = rows.iter().map(|(w, _)| w.len()).max().unwrap_or(0);
+    rows.iter()
+        .map(|(what, at)| format!("\n  {what:<width$} {}", geo::format_dm(*at)))
+        .collect()
 }
 
 #[cfg(test)]
@@ -147,5 +181,11 @@ mod tests {
             dm(o, Some((0.0, 0.0))).as_deref(),
             Some("16°57.612'N 134°50.532'E")
         );
+        // The summary's lines, aligned; the unknown surfacing point left out.
+        assert_eq!(
+            summary_text(&p, true, false),
+            "\n  drop point    16°57.612'N 134°50.532'E\n  landing point 16°57.786'N 134°50.775'E"
+        );
+        assert_eq!(summary_text(&Positions::default(), true, true), "");
     }
 }
