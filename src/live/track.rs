@@ -15,20 +15,26 @@
 //! accepted fix's. Without any ship position a ship-relative fix is taken relative to the drop
 //! point (the ship assumed to stay over it). UTM fixes are taken relative to the first UTM fix.
 //!
-//! **Outliers** (USBL multipath gives depths and positions far off the track). A fix is
-//! rejected when (1) it is deeper than the seabed allows or above the surface, (2) the vertical
-//! speed from the last accepted fix is beyond what this lander can do, allowing six standard
-//! deviations of the two fixes' noise, (descending faster than
-//! [`FilterBounds::max_descent_m_s`], rising faster than [`FilterBounds::max_ascent_m_s`]) after
-//! allowing for the fixes' noise, (3) its depth is off a robust (Theil–Sen) line through the
-//! last [`WINDOW`] accepted fixes by more than five robust standard deviations plus what the
-//! lander's largest acceleration could add over the gap, or (4) the same horizontally.
-//! After [`REACQUIRE_AFTER`] rejections in a row by (3) or (4) the window restarts from the
-//! current fix, so a filter that locked onto a bad start recovers.
+//! **Outliers** (USBL multipath gives depths and positions far off the track). The mission's
+//! model is the prior, the fixes are the evidence: a fix is never rejected for disagreeing with
+//! the mission's predicted speed alone. A fix is rejected when (1) it is deeper than the seabed
+//! allows or above the surface, (2) the vertical speed from the last accepted fix is beyond what
+//! any free-fall lander does ([`FASTEST_VERTICAL_M_S`], or three times the mission's terminal
+//! velocity when that is more), allowing six standard deviations of the two fixes' noise,
+//! (3) its depth is off a robust (Theil–Sen) line through the last [`WINDOW`] accepted fixes by
+//! more than five robust standard deviations plus what the lander's largest acceleration could
+//! add over the gap, or (4) the same horizontally. Tests (2)–(4) compare a fix with the other
+//! fixes, so a run of fixes that agree with each other wins over the window: after [`RUN_FIXES`]
+//! track rejections in a row whose fixes lie on one line within their noise (or after
+//! [`REACQUIRE_AFTER`] rejections in a row of any kind), the window restarts from that run, so
+//! a filter that locked onto a bad start, or onto one wild fix, recovers.
 
 use std::collections::VecDeque;
 
 use super::sentence::{Fix, FixTime, Position, Sentence};
+
+mod judge;
+pub use judge::robust_line;
 
 /// A fix at most this deep starts the dive when no drop time is given, m.
 pub const SURFACE_M: f64 = 10.0;
@@ -38,6 +44,15 @@ pub const EARTH_RADIUS_M: f64 = 6_371_008.8;
 pub const WINDOW: usize = 20;
 /// Rejections in a row by the track tests after which the window restarts.
 pub const REACQUIRE_AFTER: usize = 10;
+/// Track rejections in a row that, lying on one line within their noise, restart the window.
+pub const RUN_FIXES: usize = 3;
+/// Fastest vertical speed any free-fall lander keeps, m/s: landers descend and rise at
+/// 0.3–1.5 m/s; four metres a second is a margin of more than two, whatever the mission's model
+/// says (a fix faster than that from the last one is multipath, not a lander).
+pub const FASTEST_VERTICAL_M_S: f64 = 4.0;
+/// Smallest largest vertical acceleration allowed, m/s² (a lander reaching 1 m/s within 20 s of
+/// the drop), whatever the mission's net force says.
+pub const MIN_ACCELERATION_M_S2: f64 = 0.05;
 /// Seconds in a day.
 const DAY_S: f64 = 86_400.0;
 
@@ -59,16 +74,17 @@ pub struct FilterBounds {
 impl FilterBounds {
     /// Bounds for a lander of terminal velocity `terminal_m_s` (the mission's, m/s) and largest
     /// acceleration `start_acceleration_m_s2` (net force over inertia at rest, m/s²) at a
-    /// seabed of `seabed_m`. Three times the terminal velocity covers a drag scale down to 1/9
-    /// of the mission's (v_t ∝ 1/√scale); a lander under ballast rises at most at half its
-    /// descent speed (it would have dropped its ballast); the acceleration may be twice the
-    /// start's; currents faster than 3 m/s are unheard of in the deep ocean.
+    /// seabed of `seabed_m`. The mission's figures only widen bounds that hold for any lander
+    /// (the model may be far from the sea): vertical speeds up to [`FASTEST_VERTICAL_M_S`] (or
+    /// three times the terminal velocity, a drag scale down to 1/9 of the mission's), an
+    /// acceleration of twice the start's but at least [`MIN_ACCELERATION_M_S2`]; currents
+    /// faster than 3 m/s are unheard of in the deep ocean.
     pub fn for_lander(terminal_m_s: f64, start_acceleration_m_s2: f64, seabed_m: f64) -> Self {
         FilterBounds {
             seabed_m,
-            max_descent_m_s: 3.0 * terminal_m_s,
-            max_ascent_m_s: 0.5 * terminal_m_s,
-            max_acceleration_m_s2: 2.0 * start_acceleration_m_s2,
+            max_descent_m_s: (3.0 * terminal_m_s).max(FASTEST_VERTICAL_M_S),
+            max_ascent_m_s: (0.5 * terminal_m_s).max(FASTEST_VERTICAL_M_S),
+            max_acceleration_m_s2: (2.0 * start_acceleration_m_s2).max(MIN_ACCELERATION_M_S2),
             max_horizontal_m_s: 3.0,
         }
     }
@@ -152,6 +168,8 @@ pub struct Track {
     csv_seconds_per_unit: f64,
     window: VecDeque<Point>,
     rejected_in_a_row: usize,
+    /// The last track rejections in a row (at most [`RUN_FIXES`]).
+    run: VecDeque<Point>,
 }
 
 impl Track {
@@ -170,6 +188,7 @@ impl Track {
             csv_seconds_per_unit: 1.0,
             window: VecDeque::with_capacity(WINDOW + 1),
             rejected_in_a_row: 0,
+            run: VecDeque::with_capacity(RUN_FIXES + 1),
         }
     }
 
@@ -368,6 +387,7 @@ impl Track {
         })
     }
 
+    /// A fix on the track: its time since the drop, its place and the verdict.
     fn fix(&mut self, fix: &Fix) -> TrackedFix {
         let (utc_s, clock_s) = match fix.time {
             FixTime::TimeOfDay(tod) => (Some(tod), Some(self.clock(tod))),
@@ -416,29 +436,31 @@ impl Track {
         };
         out.east_m = en.map(|p| p.0);
         out.north_m = en.map(|p| p.1);
+        let point = Point {
+            t_s,
+            depth_m: fix.depth_m,
+            en,
+        };
         match self.judge(t_s, fix.depth_m, en, fix.accuracy_m) {
             Ok(()) => {
                 out.verdict = Verdict::Accepted;
                 self.rejected_in_a_row = 0;
-                self.push(Point {
-                    t_s,
-                    depth_m: fix.depth_m,
-                    en,
-                });
+                self.run.clear();
+                self.push(point);
                 out
             }
             Err((r, track_test)) => {
                 if track_test {
                     self.rejected_in_a_row += 1;
-                    if self.rejected_in_a_row >= REACQUIRE_AFTER {
-                        // The window no longer describes the lander: start again from here.
+                    if self.run.len() == RUN_FIXES {
+                        self.run.pop_front();
+                    }
+                    self.run.push_back(point);
+                    if self.run_agrees() || self.rejected_in_a_row >= REACQUIRE_AFTER {
+                        // The window no longer describes the lander: start again from the run.
                         self.window.clear();
+                        self.window.extend(self.run.drain(..));
                         self.rejected_in_a_row = 0;
-                        self.push(Point {
-                            t_s,
-                            depth_m: fix.depth_m,
-                            en,
-                        });
                         out.verdict = Verdict::Accepted;
                         return out;
                     }
@@ -448,174 +470,13 @@ impl Track {
         }
     }
 
+    /// Adds an accepted fix to the window (the oldest leaves past [`WINDOW`]).
     fn push(&mut self, p: Point) {
         if self.window.len() == WINDOW {
             self.window.pop_front();
         }
         self.window.push_back(p);
     }
-
-    /// Judges a fix against the bounds and the window; the flag says the track tests (3, 4 of
-    /// the module docs) rejected it.
-    fn judge(
-        &self,
-        t_s: f64,
-        depth_m: f64,
-        en: Option<(f64, f64)>,
-        accuracy_m: Option<f64>,
-    ) -> Result<(), (Rejection, bool)> {
-        let b = &self.bounds;
-        let fail = |word: &'static str, message: String, track: bool| {
-            Err((Rejection { word, message }, track))
-        };
-        let sigma = noise_floor_m(depth_m).max(accuracy_m.unwrap_or(0.0));
-        let deepest = b.seabed_m + (0.05 * b.seabed_m).max(100.0);
-        if depth_m > deepest {
-            return fail(
-                "below-seabed",
-                format!(
-                    "depth {depth_m:.1} m is below the seabed ({:.0} m, allowed to {deepest:.0} m)",
-                    b.seabed_m
-                ),
-                false,
-            );
-        }
-        if depth_m < -SURFACE_M {
-            return fail(
-                "above-surface",
-                format!("depth {depth_m:.1} m is above the surface"),
-                false,
-            );
-        }
-        let Some(last) = self.window.back() else {
-            return Ok(());
-        };
-        let dt = t_s - last.t_s;
-        if dt <= 0.0 {
-            return fail(
-                "out-of-order",
-                format!(
-                    "time {t_s:.1} s is not after the last accepted fix ({:.1} s)",
-                    last.t_s
-                ),
-                false,
-            );
-        }
-        let allowance = 6.0 * std::f64::consts::SQRT_2 * sigma / dt;
-        let rate = (depth_m - last.depth_m) / dt;
-        if rate > b.max_descent_m_s + allowance {
-            return fail(
-                "vertical-speed",
-                format!(
-                    "descends at {rate:.2} m/s since the last fix; this lander cannot exceed {:.2} m/s",
-                    b.max_descent_m_s
-                ),
-                true,
-            );
-        }
-        if rate < -(b.max_ascent_m_s + allowance) {
-            return fail(
-                "vertical-speed",
-                format!(
-                    "rises at {:.2} m/s since the last fix; this lander cannot rise faster than {:.2} m/s",
-                    -rate, b.max_ascent_m_s
-                ),
-                true,
-            );
-        }
-        if let (Some((e, n)), Some((le, ln))) = (en, last.en) {
-            let h = (e - le).hypot(n - ln) / dt;
-            if h > b.max_horizontal_m_s + allowance {
-                return fail(
-                    "horizontal-speed",
-                    format!(
-                        "moves {h:.2} m/s horizontally since the last fix; currents stay below {:.1} m/s",
-                        b.max_horizontal_m_s
-                    ),
-                    true,
-                );
-            }
-        }
-        if self.window.len() < 4 {
-            return Ok(());
-        }
-        let first = self.window[0].t_s;
-        let span = t_s - first;
-        let curvature =
-            (0.125 * b.max_acceleration_m_s2 * span * span).min(0.05 * b.max_descent_m_s * span);
-        let ts: Vec<f64> = self.window.iter().map(|p| p.t_s).collect();
-        let zs: Vec<f64> = self.window.iter().map(|p| p.depth_m).collect();
-        let (predicted, spread) = robust_line(&ts, &zs, t_s);
-        let tol = 5.0 * spread.max(sigma) + curvature;
-        let off = depth_m - predicted;
-        if off.abs() > tol {
-            return fail(
-                "depth-jump",
-                format!(
-                    "depth {depth_m:.1} m is {:.0} m off the track (allowed {tol:.0} m)",
-                    off.abs()
-                ),
-                true,
-            );
-        }
-        if let Some((e, n)) = en {
-            let with_en: Vec<(f64, f64, f64)> = self
-                .window
-                .iter()
-                .filter_map(|p| p.en.map(|(e, n)| (p.t_s, e, n)))
-                .collect();
-            if with_en.len() >= 4 {
-                let ts: Vec<f64> = with_en.iter().map(|p| p.0).collect();
-                let es: Vec<f64> = with_en.iter().map(|p| p.1).collect();
-                let ns: Vec<f64> = with_en.iter().map(|p| p.2).collect();
-                let (pe, se) = robust_line(&ts, &es, t_s);
-                let (pn, sn) = robust_line(&ts, &ns, t_s);
-                let tol = 5.0 * se.hypot(sn).max(sigma) + 0.05 * span;
-                let off = (e - pe).hypot(n - pn);
-                if off > tol {
-                    return fail(
-                        "horizontal-jump",
-                        format!("position is {off:.0} m off the track (allowed {tol:.0} m)"),
-                        true,
-                    );
-                }
-            }
-        }
-        Ok(())
-    }
-}
-
-/// Median of `v` (reorders it); 0 for none.
-fn median(v: &mut [f64]) -> f64 {
-    if v.is_empty() {
-        return 0.0;
-    }
-    let mid = v.len() / 2;
-    let (_, m, _) = v.select_nth_unstable_by(mid, f64::total_cmp);
-    *m
-}
-
-/// Theil–Sen line through `(ts, ys)`: its value at `at` and the robust standard deviation of
-/// the points about it (1.4826 × the median absolute residual). Sen (1968), Theil (1950).
-pub fn robust_line(ts: &[f64], ys: &[f64], at: f64) -> (f64, f64) {
-    let n = ts.len().min(ys.len());
-    let mut slopes = Vec::with_capacity(n * n.saturating_sub(1) / 2);
-    for i in 0..n {
-        for j in i + 1..n {
-            let dt = ts[j] - ts[i];
-            if dt > 0.0 {
-                slopes.push((ys[j] - ys[i]) / dt);
-            }
-        }
-    }
-    let slope = median(&mut slopes);
-    let mut intercepts: Vec<f64> = (0..n).map(|i| ys[i] - slope * ts[i]).collect();
-    let intercept = median(&mut intercepts);
-    let mut residuals: Vec<f64> = (0..n)
-        .map(|i| (ys[i] - intercept - slope * ts[i]).abs())
-        .collect();
-    let spread = 1.4826 * median(&mut residuals);
-    (intercept + slope * at, spread)
 }
 
 #[cfg(test)]
@@ -765,6 +626,32 @@ mod tests {
             }
         }
         assert!(accepted >= 20, "{accepted}");
+    }
+
+    #[test]
+    fn fixes_that_agree_are_accepted_however_far_the_model_is() {
+        // The mission says 0.25 m/s; the lander falls at 0.85 m/s, a fix every two minutes.
+        let mut t = Track::new(FilterBounds::for_lander(0.25, 0.005, 5133.0), Some(0.0));
+        for i in 0..40 {
+            let s = 120.0 * f64::from(i);
+            let r = t.feed(&at(s, 0.85 * s, 0.0, 0.0)).expect("fix");
+            assert!(r.accepted(), "{i}: {r:?}");
+        }
+        // A lander that speeds up by half after a sparse stretch: the window first rejects
+        // the new speed, then the run of fixes that agree with each other wins.
+        let mut t = Track::new(bounds(), Some(0.0));
+        let mut rejected = 0;
+        for i in 0..30 {
+            let s = 30.0 * f64::from(i);
+            let z = if i < 20 {
+                0.6 * s
+            } else {
+                360.0 + 1.6 * (s - 600.0)
+            };
+            let r = t.feed(&at(s, z, 0.0, 0.0)).expect("fix");
+            rejected += usize::from(!r.accepted());
+        }
+        assert!(rejected <= RUN_FIXES - 1, "{rejected}");
     }
 
     #[test]
