@@ -88,6 +88,11 @@ pub enum Alarm {
         /// Refitted ascent time over the planned one.
         ratio: f64,
     },
+    /// The fitted landing time left the mission's own p5–p95: the model and the sea disagree.
+    ModelMismatch {
+        /// Fitted landing time over the mission's.
+        time_ratio: f64,
+    },
     /// The predicted surfacing point lies farther from the ship than `[live] surfacing_radius_m`.
     SurfacingFar {
         /// Distance from the ship, m.
@@ -112,6 +117,7 @@ impl Alarm {
             Alarm::NotRising { .. } => "not-rising",
             Alarm::SlowAscent { .. } => "slow-ascent",
             Alarm::SurfacingFar { .. } => "surfacing-far",
+            Alarm::ModelMismatch { .. } => "model-mismatch",
         }
     }
 
@@ -121,7 +127,8 @@ impl Alarm {
             Alarm::NoFix { .. }
             | Alarm::Stalled { .. }
             | Alarm::NotRising { .. }
-            | Alarm::SlowAscent { .. } => "⚠",
+            | Alarm::SlowAscent { .. }
+            | Alarm::ModelMismatch { .. } => "⚠",
             _ => "✗",
         }
     }
@@ -139,6 +146,9 @@ impl Alarm {
             Alarm::NotRising { since_s, .. } => format!("{s} {w} {since_s:.0} s"),
             Alarm::SlowAscent { ratio } => format!("{s} {w} ×{ratio:.2}"),
             Alarm::SurfacingFar { distance_m, .. } => format!("{s} {w} {distance_m:.0} m"),
+            Alarm::ModelMismatch { time_ratio } => {
+                format!("{s} {w} {}", mismatch_factor(time_ratio))
+            }
         }
     }
 
@@ -173,7 +183,29 @@ impl Alarm {
                 distance_m,
                 radius_m,
             } => format!("{s} surfacing far: {distance_m:.0} m > {radius_m:.0} m from the ship"),
+            Alarm::ModelMismatch { time_ratio } => format!(
+                "{s} the dive runs {} than the mission's model: recalibrate after the dive",
+                mismatch_words(time_ratio)
+            ),
         }
+    }
+}
+
+/// `2.6× faster` or `1.8× slower` for a fitted over nominal landing time `time_ratio`.
+fn mismatch_words(time_ratio: f64) -> String {
+    if time_ratio < 1.0 {
+        format!("{:.1}× faster", 1.0 / time_ratio.max(1e-6))
+    } else {
+        format!("{time_ratio:.1}× slower")
+    }
+}
+
+/// `×2.6 fast` or `×1.8 slow`, short.
+fn mismatch_factor(time_ratio: f64) -> String {
+    if time_ratio < 1.0 {
+        format!("×{:.1} fast", 1.0 / time_ratio.max(1e-6))
+    } else {
+        format!("×{time_ratio:.1} slow")
     }
 }
 

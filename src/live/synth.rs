@@ -10,6 +10,8 @@
 //! checksum and a line of garbage.
 
 use rand::{Rng, SeedableRng};
+
+pub mod sparse;
 use rand_chacha::ChaCha8Rng;
 
 use super::estimate::Nominal;

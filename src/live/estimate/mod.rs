@@ -46,7 +46,10 @@ pub use super::state::{Alarm, Ellipse, SLOW_ASCENT_RATIO, State};
 use super::track::{SURFACE_M, TrackedFix, noise_floor_m};
 
 mod detect;
+mod fit;
 use crate::mission::Mission;
+pub use fit::FIT_NAMES;
+use fit::{DescentFit, Selection};
 
 /// Most fixes a refit uses (spread evenly over the dive).
 pub const MAX_FIT_POINTS: usize = 200;
@@ -209,15 +212,6 @@ impl Placed for Kept {
     }
 }
 
-/// The fitted descent: `t(z) = a·A(z) − b·B(z)` and the covariance of `(a, b)`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct DescentFit {
-    a: f64,
-    b: f64,
-    /// aa, ab, bb.
-    cov: [f64; 3],
-}
-
 /// The estimator's state.
 #[derive(Debug, Clone)]
 pub struct Estimator {
@@ -241,6 +235,8 @@ pub struct Estimator {
     estimate: Estimate,
     /// Scratch for the thinned fit set.
     thin: Vec<Kept>,
+    /// Both fits and the evidence for the depth trend.
+    selection: Selection,
 }
 
 impl Estimator {
@@ -257,15 +253,13 @@ impl Estimator {
         settings: Settings,
     ) -> Self {
         let sd_a = 0.5 * settings.prior_drag_scale_rel;
+        let prior = DescentFit::prior(fit::Shape::Mission, sd_a, DEPTH_TREND_PRIOR, 0.0);
         let mut e = Estimator {
             table: DepthTable::new(&nominal),
             nominal,
             ascent,
-            fit: DescentFit {
-                a: 1.0,
-                b: 0.0,
-                cov: [sd_a * sd_a, 0.0, (DEPTH_TREND_PRIOR * DEPTH_TREND_PRIOR)],
-            },
+            fit: prior,
+            selection: Selection::new(prior),
             settings,
             kept: Vec::new(),
             fitted: false,
@@ -281,6 +275,10 @@ impl Estimator {
             thin: Vec::with_capacity(MAX_FIT_POINTS),
         };
         e.predict(0.0);
+        e.selection.mission_p5_p95_s = (
+            e.estimate.eta_p5_s.unwrap_or(0.0),
+            e.estimate.eta_p95_s.unwrap_or(f64::INFINITY),
+        );
         e
     }
 
@@ -331,10 +329,9 @@ impl Estimator {
 
     /// The fitted descent as `(t_s, depth_m)` about every `step_m` of depth (for charts).
     pub fn descent_curve(&self, step_m: f64) -> Vec<(f64, f64)> {
-        let f = self.fit;
         self.table
             .rows(step_m)
-            .map(|(z, a, b)| (f.a * a - f.b * b, z))
+            .map(|(z, _, _)| (self.fitted_time_s(z), z))
             .collect()
     }
 
@@ -488,6 +485,9 @@ impl Estimator {
         if self.state == State::Waiting {
             return out;
         }
+        if let Some(ratio) = self.mismatch_ratio() {
+            out.push(Alarm::ModelMismatch { time_ratio: ratio });
+        }
         let e = &self.estimate;
         if let Some(d) = e.subsidence_mm
             && d > s.max_subsidence_mm
@@ -552,114 +552,13 @@ impl Estimator {
         }
     }
 
-    /// The fitted landing time, s.
-    fn fitted_landing_s(&self) -> f64 {
-        let (a, b) = self.table.at(self.nominal.seabed_m);
-        self.fit.a * a - self.fit.b * b
-    }
-
-    /// The fitted speed at `depth_m`, m/s.
-    pub(super) fn fitted_speed_m_s(&self, depth_m: f64) -> f64 {
-        let (a0, _) = self.table.at(depth_m);
-        let v0 = self.nominal.at(a0).1;
-        let u = (depth_m / self.nominal.seabed_m).clamp(0.0, 1.0);
-        v0 / (self.fit.a - self.fit.b * u).max(1e-3)
-    }
-
-    /// Refits `(a, b)` to the kept fixes below [`MIN_FIT_DEPTH_M`] (module docs).
-    fn refit(&mut self) {
-        let usable = self
-            .kept
-            .iter()
-            .filter(|p| p.depth_m >= MIN_FIT_DEPTH_M)
-            .count();
-        if usable < MIN_FIT_FIXES {
-            return;
-        }
-        self.thin.clear();
-        if usable > MAX_FIT_POINTS {
-            // Spread MAX_FIT_POINTS over the kept fixes by time order, always with the last.
-            let n = self.kept.len();
-            let m = MAX_FIT_POINTS;
-            for j in 0..m {
-                let p = self.kept[(j * (n - 1)) / (m - 1)];
-                if p.depth_m >= MIN_FIT_DEPTH_M {
-                    self.thin.push(p);
-                }
-            }
-        } else {
-            let kept = &self.kept;
-            self.thin.extend(
-                kept.iter()
-                    .filter(|p| p.depth_m >= MIN_FIT_DEPTH_M)
-                    .copied(),
-            );
-        }
-        let seabed = self.nominal.seabed_m;
-        let a_prev = self.fit.a.max(0.05);
-        let prior_bb = 1.0 / (DEPTH_TREND_PRIOR * a_prev).powi(2);
-        let (mut saa, mut sab, mut sbb, mut ta, mut tb) = (0.0, 0.0, prior_bb, 0.0, 0.0);
-        let mut rows = Vec::with_capacity(self.thin.len());
-        for p in &self.thin {
-            let z = p.depth_m.min(seabed);
-            let (a, b) = self.table.at(z);
-            let v = self.fitted_speed_m_s(z).max(0.02);
-            let w = v * v / (p.sigma_m * p.sigma_m);
-            // t = a·A − b·B: the columns are A and −B.
-            saa += w * a * a;
-            sab -= w * a * b;
-            sbb += w * b * b;
-            ta += w * a * p.t_s;
-            tb -= w * b * p.t_s;
-            rows.push((a, b, w, v, p.t_s));
-        }
-        let det = saa * sbb - sab * sab;
-        if !(det.is_finite() && det > 0.0) {
-            return;
-        }
-        let fa = (sbb * ta - sab * tb) / det;
-        let fb = (saa * tb - sab * ta) / det;
-        if !(fa.is_finite() && fb.is_finite()) || fa <= 0.05 || fa > 20.0 {
-            return;
-        }
-        let (mut chi, mut ss) = (0.0, 0.0);
-        for &(a, b, w, v, t) in &rows {
-            let r = t - (fa * a - fb * b);
-            chi += w * r * r;
-            ss += (v * r) * (v * r);
-        }
-        let m = rows.len();
-        let chi2 = (chi / m.saturating_sub(2).max(1) as f64).max(1.0);
-        self.fit = DescentFit {
-            a: fa,
-            b: fb,
-            cov: [chi2 * sbb / det, -chi2 * sab / det, chi2 * saa / det],
-        };
-        self.rms_m = (ss / m.max(1) as f64).sqrt();
-        self.fitted = true;
-    }
-
-    /// The fitted landing time's standard deviation, s (fit and a fix's noise at the seabed).
-    fn landing_sd_s(&self) -> f64 {
-        let (a, b) = self.table.at(self.nominal.seabed_m);
-        let c = self.fit.cov;
-        let var = a * a * c[0] - 2.0 * a * b * c[1] + b * b * c[2];
-        let v_land = self.fitted_speed_m_s(self.nominal.seabed_m);
-        let noise = noise_floor_m(self.nominal.seabed_m) / v_land.max(1e-3);
-        var.max(0.0).sqrt().hypot(noise)
-    }
-
     /// Recomputes the estimate after the last fix at `now_s`.
     fn predict(&mut self, now_s: f64) {
         let nominal = &self.nominal;
         let s0 = nominal.drag_scale;
         let eta = self.fitted_landing_s();
         let k = self.time_scale();
-        let (a, b) = self.table.at(nominal.seabed_m);
-        let c = self.fit.cov;
-        let sd_fit = (a * a * c[0] - 2.0 * a * b * c[1] + b * b * c[2])
-            .max(0.0)
-            .sqrt();
+        let sd_fit = self.fit.sd_s(&self.table, nominal.seabed_m);
         let drag = s0 / (k * k);
         let mut e = Estimate {
             drag_scale: Some(drag),
