@@ -51,11 +51,9 @@ const LAYERS: &[(&str, &[&str])] = &[
 
 /// Folders whose files still refer to each other in a circle, to be broken: every other folder
 /// (and the top level) must have none, and each folder listed must still have one (so the list
-/// only shrinks). `mission`: `schema` holds the tables `dive` defines while `dive`'s checks take
-/// the whole `Mission`, and `validate` calls the checks of `dive` and `live`, which use its
-/// limits; `physics`: `dive`, `assess`, `descent` and `model` share helpers both ways; `tui`:
-/// `app` and `keys` (the key bindings name the app's actions, the app looks keys up).
-const CIRCLES_LEFT: &[&str] = &["mission", "physics", "tui"];
+/// only shrinks). None is left: a piece two siblings share lives in a leaf file below both
+/// (`mission::tables`, `mission::limits`, `physics::column`, `physics::steady`, `tui::action`).
+const CIRCLES_LEFT: &[&str] = &[];
 
 /// A module path, `["live", "track"]`.
 type ModPath = Vec<String>;

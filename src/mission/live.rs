@@ -4,8 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::error::FieldError;
-use super::validate::range;
+use super::error::{FieldError, range};
 
 /// Default `no_fix_alarm_s`, s: a USBL pings every few seconds; a minute of silence is news.
 pub const DEFAULT_NO_FIX_ALARM_S: f64 = 60.0;

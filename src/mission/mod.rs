@@ -7,11 +7,13 @@ pub mod budget;
 pub mod dive;
 pub mod error;
 pub mod inventory;
+pub mod limits;
 pub mod live;
 pub mod load;
 pub mod save;
 pub mod schema;
 pub mod ship;
+pub mod tables;
 pub mod validate;
 
 pub use error::{FieldError, Location, MissionError};

@@ -41,19 +41,19 @@ pub struct Mission {
     pub calibration: Option<CalibrationRecord>,
     /// The water column (optional; default the constant `environment.water_density_kg_m3`).
     #[serde(default, skip_serializing_if = "is_default")]
-    pub water: super::dive::WaterSpec,
+    pub water: super::tables::WaterSpec,
     /// How buoyancy changes with density and depth (optional; default constant, the paper).
     #[serde(default, skip_serializing_if = "is_default")]
-    pub buoyancy: super::dive::BuoyancySpec,
+    pub buoyancy: super::tables::BuoyancySpec,
     /// The ascent after release (optional; default: only the weight stack is dropped).
     #[serde(default, skip_serializing_if = "is_default")]
-    pub ascent: super::dive::AscentSpec,
+    pub ascent: super::tables::AscentSpec,
     /// The current profile (optional; default none).
     #[serde(default, skip_serializing_if = "is_default")]
-    pub current: super::dive::CurrentSpec,
+    pub current: super::tables::CurrentSpec,
     /// Declared uncertainties for the Monte Carlo (optional; default none).
     #[serde(default, skip_serializing_if = "is_default")]
-    pub uncertainty: super::dive::UncertaintySpec,
+    pub uncertainty: super::tables::UncertaintySpec,
     /// The buoyancy budget (schema 2, `[[component]]`); empty in schema 1. Loading reduces it
     /// to the `[lander]` numbers (the schema-2 expansion, in the deck layer above).
     #[serde(default, rename = "component", skip_serializing_if = "Vec::is_empty")]

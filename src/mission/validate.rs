@@ -4,14 +4,11 @@
 use super::error::FieldError;
 pub use super::error::fmt_value;
 pub(crate) use super::error::{err, range};
+pub use super::limits::{MAX_DEPTH_M, MIN_DEPTH_M};
 use super::schema::{Design, Mission};
 
-/// Deepest water depth accepted, m (the deepest ocean is about 10 935 m).
-pub const MAX_DEPTH_M: f64 = 11_000.0;
 /// Most flotation spheres accepted in a design.
 pub const MAX_SPHERES: u32 = 1000;
-/// Shallowest water depth accepted, m (a lander needs water to fall through).
-pub const MIN_DEPTH_M: f64 = 1.0;
 /// Frame mass without the weight stack, kg: a benthic lander weighs tens of kg to tonnes.
 pub const FRAME_MASS_KG: (f64, f64) = (1.0, 100_000.0);
 /// Net buoyancy of the frame, kg of lift (negative: it weighs that much in water).

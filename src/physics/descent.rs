@@ -9,7 +9,7 @@ use super::lander::Dynamics;
 
 /// Terminal velocity with quadratic drag only, v_t = sqrt(F_net / D_q), m/s (Appendix B, which
 /// neglects the linear term). `None` when the lander does not sink (F_net ≤ 0) or has no
-/// quadratic drag. The steady figures use [`super::dive::terminal_velocity_linear_m_s`], the
+/// quadratic drag. The steady figures use [`super::lander::terminal_velocity_linear_m_s`], the
 /// velocity at which the simulated descent's acceleration vanishes (the linear term included).
 pub fn terminal_velocity_m_s(net_force_n: f64, quadratic_n_s2_m2: f64) -> Option<f64> {
     (net_force_n > 0.0 && quadratic_n_s2_m2 > 0.0).then(|| (net_force_n / quadratic_n_s2_m2).sqrt())

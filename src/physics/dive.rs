@@ -17,189 +17,17 @@
 //! velocity (and so Eq. 12's subsidence) is `v_t` at the seabed. With constant density and
 //! no gain this is exactly Eq. 11.
 
-use super::assess::{Steady, subsidence_mm};
-use super::lander::{self, DragCoefficients, Dynamics};
+pub use super::column::{
+    DepthGrid, DiveHeave, GRID_SPACING_M, WeightLaw, ballast_volume_m3_per_kg, descent_law,
+    frame_reference_density_kg_m3, is_paper_model, reference_density_kg_m3,
+    sphere_reference_density_kg_m3,
+};
+pub use super::lander::terminal_velocity_linear_m_s;
+use super::lander::{self, DragCoefficients};
 use super::model::{Kind, Model};
+use super::steady::{Steady, paper_steady, subsidence_mm};
 use super::water::WaterColumn;
 use crate::mission::{Design, Mission};
-
-/// Largest spacing of the depth grid the steady integrals use, m.
-pub const GRID_SPACING_M: f64 = 25.0;
-
-/// A net weight in water `W = base + per_density·ρ + per_depth·z`, kg, with ρ in kg/m³ and z in
-/// m (positive down). Positive sinks (descent) or lifts (ascent, see the ascent module).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct WeightLaw {
-    /// Constant part, kg.
-    pub base_kg: f64,
-    /// Change per kg/m³ of water density, m³ (minus the displaced volume).
-    pub per_density_m3: f64,
-    /// Change per metre of depth, kg/m.
-    pub per_depth_kg_m: f64,
-}
-
-impl WeightLaw {
-    /// The weight, kg, in water of density `density_kg_m3` at depth `depth_m`.
-    #[inline]
-    pub fn at(&self, density_kg_m3: f64, depth_m: f64) -> f64 {
-        self.base_kg + self.per_density_m3 * density_kg_m3 + self.per_depth_kg_m * depth_m
-    }
-}
-
-/// The density at which `[lander]`'s net buoyancies hold, kg/m³ (`[buoyancy]`, default the
-/// environment's density).
-pub fn reference_density_kg_m3(mission: &Mission) -> f64 {
-    mission
-        .buoyancy
-        .reference_density_kg_m3
-        .unwrap_or(mission.environment.water_density_kg_m3)
-}
-
-/// The density at which `lander.sphere_buoyancy_kg` holds, kg/m³ (`[buoyancy]`'s per-part
-/// value, else the common reference density).
-pub fn sphere_reference_density_kg_m3(mission: &Mission) -> f64 {
-    mission
-        .buoyancy
-        .sphere_reference_density_kg_m3
-        .unwrap_or_else(|| reference_density_kg_m3(mission))
-}
-
-/// The density at which `lander.frame_net_buoyancy_kg` holds, kg/m³ (as for the spheres).
-pub fn frame_reference_density_kg_m3(mission: &Mission) -> f64 {
-    mission
-        .buoyancy
-        .frame_reference_density_kg_m3
-        .unwrap_or_else(|| reference_density_kg_m3(mission))
-}
-
-/// Volume of water one kg (in air) of the weight stack displaces, m³/kg: `1/ρ_b`, or with
-/// `buoyancy.ballast_reference_density_kg_m3 = ρ_ref` the volume that makes Appendix B's weight
-/// in water `1 − ρ_w/ρ_b` per kg hold at ρ_ref: `ρ_w/(ρ_b·ρ_ref)`.
-pub fn ballast_volume_m3_per_kg(mission: &Mission) -> f64 {
-    let rho_b = mission.lander.ballast_density_kg_m3;
-    match mission.buoyancy.ballast_reference_density_kg_m3 {
-        Some(rho_ref) => mission.environment.water_density_kg_m3 / (rho_b * rho_ref),
-        None => 1.0 / rho_b,
-    }
-}
-
-/// Whether the mission is the paper's model: constant density and constant buoyancies. Then
-/// every figure comes from the closed forms of [`super::lander`] unchanged. Decided once, in
-/// [`Model::new`].
-pub fn is_paper_model(mission: &Mission) -> bool {
-    mission.water.model == crate::mission::dive::WaterModel::Constant
-        && mission.buoyancy == crate::mission::dive::BuoyancySpec::default()
-}
-
-/// Net weight of the whole lander on its way down as a [`WeightLaw`] (module docs).
-pub fn descent_law(mission: &Mission, design: &Design) -> WeightLaw {
-    let l = &mission.lander;
-    let b = &mission.buoyancy;
-    let n = f64::from(design.spheres);
-    let rho_s = sphere_reference_density_kg_m3(mission);
-    let rho_f = frame_reference_density_kg_m3(mission);
-    WeightLaw {
-        base_kg: design.ballast_kg
-            - n * (l.sphere_buoyancy_kg - b.sphere_volume_m3 * rho_s)
-            - (l.frame_net_buoyancy_kg - b.frame_volume_m3 * rho_f)
-            + l.weight_trim_kg,
-        per_density_m3: -design.ballast_kg * ballast_volume_m3_per_kg(mission)
-            - n * b.sphere_volume_m3
-            - b.frame_volume_m3,
-        per_depth_kg_m: -n * b.sphere_gain_kg_per_km / 1000.0,
-    }
-}
-
-/// The heave equation (Eq. 3) with a net force that follows the water column:
-/// `(M_RB + M_A)·dv/dt = g·W(ρ(z), z) − D_q·v|v| − D_l·v`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct DiveHeave {
-    /// M_RB + M_A, kg.
-    pub mass_kg: f64,
-    /// g, m/s².
-    pub gravity_m_s2: f64,
-    /// Net weight law.
-    pub law: WeightLaw,
-    /// Drag coefficients.
-    pub drag: DragCoefficients,
-    /// The water.
-    pub column: WaterColumn,
-}
-
-impl DiveHeave {
-    /// The descent dynamics of `design` in `mission`'s water.
-    pub fn new(mission: &Mission, design: &Design, column: WaterColumn) -> Self {
-        DiveHeave {
-            mass_kg: lander::total_mass_kg(mission, design),
-            gravity_m_s2: mission.environment.gravity_m_s2,
-            law: descent_law(mission, design),
-            drag: lander::drag_coefficients(mission, design),
-            column,
-        }
-    }
-}
-
-impl Dynamics for DiveHeave {
-    #[inline]
-    fn acceleration_m_s2(&self, depth_m: f64, velocity_m_s: f64) -> f64 {
-        let w = self.law.at(self.column.density_kg_m3(depth_m), depth_m);
-        (self.gravity_m_s2 * w - self.drag.force_n(velocity_m_s)) / self.mass_kg
-    }
-}
-
-/// Nodes of a uniform depth grid from the surface to a depth, with the water density at each
-/// and Simpson weights, so the integrals over the column are dot products.
-#[derive(Debug, Clone, PartialEq)]
-pub struct DepthGrid {
-    /// Node depths, m, from 0 to the seabed (an odd count ≥ 3).
-    pub depth_m: Vec<f64>,
-    /// Water density at each node, kg/m³.
-    pub density_kg_m3: Vec<f64>,
-    /// Simpson weights, m (they sum to the seabed depth).
-    pub weight_m: Vec<f64>,
-}
-
-impl DepthGrid {
-    /// A grid from 0 to `depth_m` with spacing at most [`GRID_SPACING_M`].
-    pub fn new(column: &WaterColumn, depth_m: f64) -> Self {
-        let depth_m = if depth_m.is_finite() && depth_m > 0.0 {
-            depth_m
-        } else {
-            0.0
-        };
-        let mut intervals = ((depth_m / GRID_SPACING_M).ceil() as usize).max(2);
-        if intervals % 2 == 1 {
-            intervals += 1;
-        }
-        let h = depth_m / intervals as f64;
-        let mut z = Vec::with_capacity(intervals + 1);
-        let mut rho = Vec::with_capacity(intervals + 1);
-        let mut w = Vec::with_capacity(intervals + 1);
-        for i in 0..=intervals {
-            let zi = i as f64 * h;
-            z.push(zi);
-            rho.push(column.density_kg_m3(zi));
-            let k = if i == 0 || i == intervals {
-                1.0
-            } else if i % 2 == 1 {
-                4.0
-            } else {
-                2.0
-            };
-            w.push(k * h / 3.0);
-        }
-        DepthGrid {
-            depth_m: z,
-            density_kg_m3: rho,
-            weight_m: w,
-        }
-    }
-
-    /// The seabed depth, m.
-    pub fn seabed_m(&self) -> f64 {
-        self.depth_m.last().copied().unwrap_or(0.0)
-    }
-}
 
 /// The lowest value of a weight law over a grid and where it is: (kg, depth m). The density
 /// offset `density_offset_kg_m3` shifts the whole column (Monte Carlo).
@@ -248,18 +76,6 @@ pub fn steady_time_s(
         sum += w * (l + (l * l + 4.0 * q * f).sqrt()) / (2.0 * f);
     }
     Some(sum)
-}
-
-/// Terminal velocity with the linear drag term, m/s: the positive root of
-/// `D_q·v² + D_l·v = F`. `None` if the force is not positive or there is no quadratic drag.
-#[inline]
-pub fn terminal_velocity_linear_m_s(force_n: f64, drag: &DragCoefficients) -> Option<f64> {
-    let (q, l) = (drag.quadratic_n_s2_m2, drag.linear_n_s_m);
-    if force_n.is_nan() || force_n <= 0.0 || q.is_nan() || q <= 0.0 {
-        return None;
-    }
-    let v = 2.0 * force_n / (l + (l * l + 4.0 * q * force_n).sqrt());
-    (v.is_finite() && v > 0.0).then_some(v)
 }
 
 /// A quasi-steady passage through the column: the body moves at the local terminal velocity
@@ -401,7 +217,7 @@ pub fn dive_steady(model: &Model, design: &Design, depth_m: f64) -> DiveSteady {
     let mission = model.mission();
     match model.kind() {
         Kind::Paper => {
-            let s = super::assess::paper_steady(mission, design, depth_m);
+            let s = paper_steady(mission, design, depth_m);
             let rho = mission.environment.water_density_kg_m3;
             DiveSteady {
                 steady: s,
@@ -434,7 +250,7 @@ mod tests {
         let m = embedded();
         let column = super::super::water::column(&m);
         let s = steady_in(&m, &m.design, 5133.0, &column);
-        let paper = super::super::assess::paper_steady(&m, &m.design, 5133.0);
+        let paper = super::paper_steady(&m, &m.design, 5133.0);
         let (a, b) = (
             s.steady.descent_time_h.expect("sinks"),
             paper.descent_time_h.expect("sinks"),
@@ -466,7 +282,7 @@ mod tests {
         assert_eq!(s.min_net_weight_depth_m, 5000.0);
         assert_eq!(s.steady.net_weight_kg, s.seabed_net_weight_kg);
         // Slower than the paper's constant weight.
-        let paper = super::super::assess::paper_steady(&m, &m.design, 5000.0);
+        let paper = super::paper_steady(&m, &m.design, 5000.0);
         assert!(s.steady.descent_time_h > paper.descent_time_h);
     }
 

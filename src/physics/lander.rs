@@ -108,3 +108,15 @@ impl Dynamics for Heave {
         (self.net_force_n - self.drag.force_n(velocity_m_s)) / self.mass_kg
     }
 }
+
+/// Terminal velocity with the linear drag term, m/s: the positive root of
+/// `D_q·v² + D_l·v = F`. `None` if the force is not positive or there is no quadratic drag.
+#[inline]
+pub fn terminal_velocity_linear_m_s(force_n: f64, drag: &DragCoefficients) -> Option<f64> {
+    let (q, l) = (drag.quadratic_n_s2_m2, drag.linear_n_s_m);
+    if force_n.is_nan() || force_n <= 0.0 || q.is_nan() || q <= 0.0 {
+        return None;
+    }
+    let v = 2.0 * force_n / (l + (l * l + 4.0 * q * force_n).sqrt());
+    (v.is_finite() && v > 0.0).then_some(v)
+}

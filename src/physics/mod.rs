@@ -6,11 +6,13 @@
 
 pub mod ascent;
 pub mod assess;
+pub mod column;
 pub mod descent;
 pub mod dive;
 pub mod drift;
 pub mod lander;
 pub mod model;
+pub mod steady;
 pub mod water;
 
 pub use assess::{Assessment, Check, CheckKind, Steady, Warning, assess, steady};

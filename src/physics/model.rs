@@ -8,7 +8,7 @@
 
 use std::sync::Arc;
 
-use super::dive::{self, DepthGrid, DiveHeave};
+use super::column::{self, DepthGrid, DiveHeave};
 use super::lander::{Dynamics, Heave};
 use super::water::{self, WaterColumn};
 use crate::mission::{Design, Mission};
@@ -20,15 +20,15 @@ pub enum Kind {
     /// steady figures (Appendix B, Eq. 11).
     Paper,
     /// A net force that follows the water column and depth-dependent buoyancy
-    /// ([`super::dive`]): column integrals for the steady figures.
+    /// ([`super::column`]): column integrals for the steady figures.
     Column,
 }
 
 impl Kind {
     /// The dynamics `mission` calls for: the paper's closed forms exactly when its water is
-    /// constant and its buoyancies do not change ([`dive::is_paper_model`]).
+    /// constant and its buoyancies do not change ([`column::is_paper_model`]).
     fn of(mission: &Mission) -> Kind {
-        if dive::is_paper_model(mission) {
+        if column::is_paper_model(mission) {
             Kind::Paper
         } else {
             Kind::Column

@@ -7,6 +7,7 @@
 //! sets up and always restores the real terminal, and keeps unsaved edits in a recovery file
 //! when a signal or a lost terminal ends the planner.
 
+pub mod action;
 pub mod app;
 pub mod keys;
 pub mod live;

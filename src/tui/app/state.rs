@@ -8,6 +8,7 @@ use crate::mission::load::Source;
 use crate::mission::{Design, Mission};
 use crate::optimize::ParetoPoint;
 use crate::physics::{Assessment, Descent};
+pub use crate::tui::action::Step;
 use crate::tui::keys::Scope;
 
 /// One of the four values in the design pane.
@@ -90,17 +91,6 @@ impl Field {
             Field::Plate => Field::Ballast,
         }
     }
-}
-
-/// The size of an adjustment.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Step {
-    /// A tenth of a step.
-    Fine,
-    /// One step.
-    Normal,
-    /// Ten steps.
-    Coarse,
 }
 
 /// Which pane has the focus.
