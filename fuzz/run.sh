@@ -2,6 +2,7 @@
 # The fuzz targets, built and run without cargo-fuzz (plain cargo on a stable toolchain):
 #   fuzz/run.sh list                          the targets (the [[bin]] names in fuzz/Cargo.toml)
 #   fuzz/run.sh build                         build every target in one `cargo build`
+#   fuzz/run.sh bin-dir                       the folder the built targets are in
 #   fuzz/run.sh TARGET SECONDS [libFuzzer flags]
 #                                             build, then fuzz TARGET for SECONDS, its corpus
 #                                             seeded from the files the project ships
@@ -13,8 +14,18 @@
 # cargo-fuzz also builds with one codegen unit (faster fuzzing, a slower build); for a long run:
 #   CARGO_PROFILE_RELEASE_CODEGEN_UNITS=1 fuzz/run.sh TARGET SECONDS
 # (`cargo fuzz run --sanitizer none TARGET` works too, with RUSTC_BOOTSTRAP=1 on stable.)
+# The build goes to fuzz/target/, or with CARGO_TARGET_DIR set to its folder `fuzz/` (a
+# relative CARGO_TARGET_DIR is taken from the folder run.sh is called in, as cargo would):
+# the instrumented build never shares a folder, nor its lock, with the crate's own builds.
 set -euo pipefail
-usage="usage: fuzz/run.sh list | build | TARGET SECONDS [libFuzzer flags]"
+usage="usage: fuzz/run.sh list | build | bin-dir | TARGET SECONDS [libFuzzer flags]"
+if [ -n "${CARGO_TARGET_DIR:-}" ]; then
+  case $CARGO_TARGET_DIR in
+    /*) ;;
+    *) CARGO_TARGET_DIR=$PWD/$CARGO_TARGET_DIR ;;
+  esac
+  export CARGO_TARGET_DIR=${CARGO_TARGET_DIR%/}/fuzz
+fi
 cd "$(dirname "$0")"
 
 targets() { # the [[bin]] names of fuzz/Cargo.toml, one a line
@@ -24,6 +35,13 @@ targets() { # the [[bin]] names of fuzz/Cargo.toml, one a line
 }
 
 triple=$(rustc -vV | sed -n 's/^host: //p')
+bin_dir() { # where cargo puts the targets: its target folder (as it resolves it), triple, release
+  local dir
+  dir=$(cargo metadata --no-deps --format-version 1 |
+    sed -n 's/.*"target_directory":"\([^"]*\)".*/\1/p')
+  [ -n "$dir" ] || { echo "run.sh: cargo metadata gave no target_directory" >&2; exit 1; }
+  echo "$dir/$triple/release"
+}
 build() {
   local flags=(
     --cfg fuzzing
@@ -44,6 +62,7 @@ build() {
 case ${1:-} in
   list) targets; exit 0 ;;
   build) build; exit 0 ;;
+  bin-dir) bin_dir; exit 0 ;;
   "" | -*) echo "$usage" >&2; exit 2 ;;
 esac
 [ $# -ge 2 ] || { echo "$usage" >&2; exit 2; }
@@ -55,6 +74,7 @@ if ! targets | grep -qx -- "$target"; then
   exit 2
 fi
 build
+bin=$(bin_dir)/$target
 corpus=corpus/$target
 mkdir -p "$corpus" "artifacts/$target"
 seed() { # copy shipped files matching the globs into the corpus (names by content hash)
@@ -75,5 +95,5 @@ case $target in
 esac
 # Inputs that once crashed a target stay in its corpus.
 seed regressions/"$target"/*
-exec "target/$triple/release/$target" -artifact_prefix="artifacts/$target/" \
+exec "$bin" -artifact_prefix="artifacts/$target/" \
   -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 "$@" "$corpus"
