@@ -5,7 +5,17 @@
 //!   on a `TestBackend` through the real event loop and compared;
 //! - the README's picture `assets/planner-80x24.svg` is the real 80×24 screen, with colours;
 //! - `docs/src/mission-reference.md` is generated from the shipped missions and the validator;
-//! - every relative link and anchor in `docs/src` and README.md resolves.
+//! - every relative link and anchor in `docs/src` and README.md resolves;
+//! - every figure quoted in prose comes from the command that prints it, and is what it
+//!   prints now. A line of its own defines a figure, `<!-- figure NAME: lander ARGS :: LABEL
+//!   -->` (on one line): the first number (or `h:mm:ss` time) after the first `LABEL` in the
+//!   output of `lander ARGS`, run in a copy of the repository's files like the console blocks
+//!   (`LABEL #2`: the second figure after it). The prose quotes it as
+//!   `<!--f NAME-->66.85<!--/f-->`, as often as it likes; the comments do not show on the page,
+//!   and the inline ones hold no `--`, which CommonMark before 0.31 does not allow in an inline
+//!   comment. Every
+//!   chapter's figures are checked here, those of chapters checked elsewhere too. A figure no
+//!   command prints (a paper's constant, a limit the text sets, a benchmark) is written plainly.
 //!
 //! `LANDER_BLESS=1 cargo test --test docs` rewrites everything that drifted.
 
@@ -482,6 +492,241 @@ fn every_file_excerpt_in_the_manual_is_in_the_file() {
         }
     }
     assert!(excerpts >= 1, "no file excerpts checked");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Figures in prose
+// ---------------------------------------------------------------------------------------------
+
+/// The start of a figure's definition, a line of its own:
+/// `<!-- figure NAME: lander ARGS :: LABEL -->`.
+const FIGURE_DEFINITION: &str = "<!-- figure ";
+/// The start of a figure's use in prose: `<!--f NAME-->66.85<!--/f-->`.
+const FIGURE_USE: &str = "<!--f ";
+/// The end of a figure's use.
+const FIGURE_USE_END: &str = "<!--/f-->";
+
+/// One figure quoted in prose: the command whose output gives it, the label it follows there,
+/// and the byte ranges of its uses in the document (`<!--f NAME-->VALUE<!--/f-->`).
+#[derive(Debug, PartialEq)]
+struct Figure {
+    name: String,
+    argv: Vec<String>,
+    label: String,
+    uses: Vec<std::ops::Range<usize>>,
+}
+
+/// The definition on one line, as (name, argv after `lander`, label), or a message.
+fn figure_definition(line: &str) -> Result<(String, Vec<String>, String), String> {
+    let inner = line
+        .trim()
+        .strip_prefix(FIGURE_DEFINITION)
+        .and_then(|l| l.strip_suffix("-->"))
+        .ok_or("a figure definition is one line `<!-- figure NAME: lander ARGS :: LABEL -->`")?;
+    let (name, rest) = inner
+        .split_once(": ")
+        .ok_or("a figure definition needs `NAME: `")?;
+    let (command, label) = rest
+        .trim_end()
+        .split_once(" :: ")
+        .ok_or("a figure definition needs `COMMAND :: LABEL`")?;
+    let argv = words(command);
+    let plain = !name.is_empty()
+        && !name.contains("--")
+        && !name.ends_with('-')
+        && name
+            .chars()
+            .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '-');
+    if !plain {
+        return Err(format!(
+            "figure name {name:?}: lower-case letters, digits and single -"
+        ));
+    }
+    if argv.first().map(String::as_str) != Some("lander") || label.is_empty() {
+        return Err("a figure comes from a `lander` command and a label".into());
+    }
+    Ok((name.to_string(), argv[1..].to_vec(), label.to_string()))
+}
+
+/// Every figure of `text` with its uses, or a message naming the first fault: a malformed
+/// definition, a name defined twice, a use of no figure defined, a figure never used.
+fn figures(text: &str) -> Result<Vec<Figure>, String> {
+    let mut out: Vec<Figure> = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        if !line.trim_start().starts_with(FIGURE_DEFINITION) {
+            continue;
+        }
+        let (name, argv, label) =
+            figure_definition(line).map_err(|e| format!("line {}: {e}", i + 1))?;
+        if out.iter().any(|f| f.name == name) {
+            return Err(format!("line {}: figure {name} is defined twice", i + 1));
+        }
+        out.push(Figure {
+            name,
+            argv,
+            label,
+            uses: Vec::new(),
+        });
+    }
+    let mut from = 0;
+    while let Some(p) = text[from..].find(FIGURE_USE) {
+        let at = from + p + FIGURE_USE.len();
+        let line = text[..at].matches('\n').count() + 1;
+        let (name, rest) = text[at..]
+            .split_once("-->")
+            .ok_or(format!("line {line}: a figure's use without its `-->`"))?;
+        let start = at + name.len() + "-->".len();
+        let end = rest.find(FIGURE_USE_END).map(|e| start + e).ok_or(format!(
+            "line {line}: a figure's use without its `{FIGURE_USE_END}`"
+        ))?;
+        let f = out
+            .iter_mut()
+            .find(|f| f.name == name)
+            .ok_or(format!("line {line}: no figure {name:?} is defined here"))?;
+        f.uses.push(start..end);
+        from = end + FIGURE_USE_END.len();
+    }
+    if let Some(f) = out.iter().find(|f| f.uses.is_empty()) {
+        return Err(format!("figure {} is defined but never used", f.name));
+    }
+    Ok(out)
+}
+
+/// The figure that follows the first `label` in `output`: a number (`66.85`, `-3`, `+0.54`)
+/// or a time (`1:36:05`), the first on the rest of the label's line, or the N-th when the label
+/// ends in ` #N` (`Descent time #2`: the second figure after `Descent time`).
+fn figure_after(output: &[String], label: &str) -> Option<String> {
+    let (label, nth) = match label.rsplit_once(" #") {
+        Some((l, n)) if n.parse::<usize>().is_ok_and(|n| n >= 1) => (l, n.parse().ok()?),
+        _ => (label, 1),
+    };
+    let line = output.iter().find(|l| l.contains(label))?;
+    let rest = &line[line.find(label)? + label.len()..];
+    let chars: Vec<char> = rest.chars().collect();
+    let mut at = 0;
+    let mut found = None;
+    for _ in 0..nth {
+        let (start, end) = next_figure(&chars, at)?;
+        found = Some(chars[start..end].iter().collect());
+        at = end;
+    }
+    found
+}
+
+/// The character range of the first figure in `chars` from `from`: digits joined by `.` or
+/// `:`, with a sign when one stands right before.
+fn next_figure(chars: &[char], from: usize) -> Option<(usize, usize)> {
+    // A sign stands before a digit and after no letter or digit (`4-70` is a range).
+    let start = (from..chars.len()).find(|&i| {
+        chars[i].is_ascii_digit()
+            || (matches!(chars[i], '+' | '-' | '−')
+                && chars.get(i + 1).is_some_and(char::is_ascii_digit)
+                && (i == 0 || !chars[i - 1].is_alphanumeric()))
+    })?;
+    let mut end = start + 1;
+    while end < chars.len() {
+        let joins =
+            matches!(chars[end], '.' | ':') && chars.get(end + 1).is_some_and(char::is_ascii_digit);
+        if chars[end].is_ascii_digit() || joins {
+            end += 1;
+        } else {
+            break;
+        }
+    }
+    Some((start, end))
+}
+
+#[test]
+fn every_figure_marked_in_the_readme_and_the_manual_is_what_the_program_prints() {
+    let dir = sandbox();
+    let mut outputs: BTreeMap<Vec<String>, Vec<String>> = BTreeMap::new();
+    let mut marked = 0;
+    let (mut drifted, mut missing) = (Vec::new(), Vec::new());
+    for doc in documents() {
+        let text = std::fs::read_to_string(root().join(&doc)).expect("readable");
+        let found = figures(&text).unwrap_or_else(|e| panic!("{doc}: {e}"));
+        let mut edits: Vec<(std::ops::Range<usize>, String)> = Vec::new();
+        for f in &found {
+            marked += f.uses.len();
+            let output = outputs
+                .entry(f.argv.clone())
+                .or_insert_with(|| run_in(dir.path(), &f.argv));
+            let command = format!(
+                "figure {}: `lander {}` after {:?}",
+                f.name,
+                f.argv.join(" "),
+                f.label
+            );
+            let Some(now) = figure_after(output, &f.label) else {
+                missing.push(format!("{doc}: {command} prints no figure"));
+                continue;
+            };
+            for used in &f.uses {
+                let shown = &text[used.clone()];
+                if shown != now {
+                    drifted.push(format!(
+                        "{doc}: {command} prints {now}, the text says {shown}"
+                    ));
+                    edits.push((used.clone(), now.clone()));
+                }
+            }
+        }
+        if bless() && !edits.is_empty() {
+            // From the end, so that a rewritten figure does not move the ones before it.
+            edits.sort_by_key(|(r, _)| std::cmp::Reverse(r.start));
+            let mut new = text.clone();
+            for (range, now) in edits {
+                new.replace_range(range, &now);
+            }
+            std::fs::write(root().join(&doc), new).expect("rewrite document");
+            eprintln!("blessed {doc}");
+        }
+    }
+    assert!(missing.is_empty(), "{}", missing.join("\n"));
+    assert!(
+        bless() || drifted.is_empty(),
+        "{}\nregenerate with: LANDER_BLESS=1 cargo test --test docs",
+        drifted.join("\n")
+    );
+    assert!(marked >= 10, "only {marked} figures marked in prose");
+}
+
+#[test]
+fn the_figure_reader_finds_definitions_uses_and_figures() {
+    let text = "<!-- figure six: lander simulate --spheres 6 :: Descent time -->\n\n\
+                barely (<!--f six-->63.76<!--/f--> h, again <!--f six-->63.76<!--/f-->)\n";
+    let found = figures(text).expect("well formed");
+    assert_eq!(found.len(), 1);
+    assert_eq!(found[0].argv, ["simulate", "--spheres", "6"]);
+    assert_eq!(found[0].label, "Descent time");
+    assert_eq!(found[0].uses.len(), 2);
+    assert_eq!(&text[found[0].uses[1].clone()], "63.76");
+    for bad in [
+        "<!-- figure six: lander x -->\n<!--f six-->1<!--/f-->",
+        "<!-- figure six: ls :: a -->\n<!--f six-->1<!--/f-->",
+        "<!-- figure Six: lander x :: a -->\n<!--f Six-->1<!--/f-->",
+        "<!-- figure six: lander x :: a -->\n<!--f six-->1",
+        "<!-- figure six: lander x :: a -->\nno use",
+        "<!-- figure six: lander x :: a -->\n<!--f six-->1<!--/f--> <!--f seven-->2<!--/f-->",
+        "<!-- figure six: lander x :: a -->\n<!-- figure six: lander y :: b -->\n<!--f six-->1<!--/f-->",
+    ] {
+        assert!(figures(bad).is_err(), "{bad}");
+    }
+    let out: Vec<String> = [
+        "Descent time (steady)     66.85 h  (Eq. 11)",
+        "  margin +0.54 h, lands 1:36:05, fixes 4-70 min.",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    assert_eq!(figure_after(&out, "(steady)").as_deref(), Some("66.85"));
+    assert_eq!(figure_after(&out, "margin").as_deref(), Some("+0.54"));
+    assert_eq!(figure_after(&out, "lands").as_deref(), Some("1:36:05"));
+    assert_eq!(figure_after(&out, "Eq.").as_deref(), Some("11"));
+    assert_eq!(figure_after(&out, "(steady) #2").as_deref(), Some("11"));
+    assert_eq!(figure_after(&out, "(steady) #3"), None);
+    assert_eq!(figure_after(&out, "fixes #2").as_deref(), Some("70"));
+    assert_eq!(figure_after(&out, "nowhere"), None);
 }
 
 // ---------------------------------------------------------------------------------------------
