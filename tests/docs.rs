@@ -729,6 +729,65 @@ fn the_figure_reader_finds_definitions_uses_and_figures() {
     assert_eq!(figure_after(&out, "nowhere"), None);
 }
 
+/// `HH:MM:SS` of a time of day, s since midnight (any day), rounded to the second.
+fn clock(t_s: f64) -> String {
+    let s = t_s.rem_euclid(86_400.0).round() as u64 % 86_400;
+    format!("{:02}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60)
+}
+
+/// The shipped whole-dive feed does not hold the release command (a USBL feed has no such
+/// sentence), so the manual gives its time, to be typed as `--release-at`: it is the feed
+/// generator's (`examples/live_feed.rs whole-dive`, `DivePlan::shipped` on the embedded
+/// mission), and the drop and the landing beside it too.
+#[test]
+fn the_manual_gives_the_whole_dive_feeds_release_time_from_the_generator() {
+    let mission = lander::mission::embedded();
+    let plan = lander::live::synth::DivePlan::shipped();
+    let timeline = plan
+        .timeline(&mission)
+        .expect("the shipped dive has a timeline");
+    let drop_s = plan.base.drop_utc_s;
+    let (drop, landing, release) = (
+        clock(drop_s),
+        clock(drop_s + timeline.landing_s),
+        clock(drop_s + timeline.release_cmd_s),
+    );
+    for doc in ["assets/live/README.md", "docs/src/live.md"] {
+        let text = std::fs::read_to_string(root().join(doc)).expect("readable");
+        for (what, want) in [
+            ("the release", format!("--release-at {release}")),
+            ("the landing", format!("landed at {landing}")),
+            ("the drop", drop.clone()),
+        ] {
+            assert!(
+                text.contains(&want),
+                "{doc} should give {what} of the shipped whole dive as `{want}` (the generator's)"
+            );
+        }
+    }
+    // Typed as the manual gives it, the replay takes the command at that time.
+    let (code, out, err) = common::run(&[
+        "live",
+        "--replay",
+        "assets/live/whole-dive.nmea",
+        "--release-at",
+        &release,
+        "--speed",
+        "0",
+        "--format",
+        "text",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let since_drop_s = (timeline.release_cmd_s).round() as u64;
+    let sent = format!(
+        "release sent T+{}:{:02}:{:02}",
+        since_drop_s / 3600,
+        since_drop_s / 60 % 60,
+        since_drop_s % 60
+    );
+    assert!(out.contains(&sent), "the replay does not say `{sent}`");
+}
+
 // ---------------------------------------------------------------------------------------------
 // The README's picture
 // ---------------------------------------------------------------------------------------------
