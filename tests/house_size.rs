@@ -48,7 +48,6 @@ const LONG_FUNCTIONS: &[&str] = &[
     "optimize/nsga2/sort.rs::select_front",
     "optimize/pareto_file.rs::row",
     "optimize/pareto_file.rs::parse",
-    "physics/descent.rs::simulate",
     "report/html.rs::html",
     "report/markdown.rs::markdown",
     "tui/app/derive.rs::derive",

@@ -404,6 +404,91 @@ const E5: f64 = -17253.0 / 339200.0;
 const E6: f64 = 22.0 / 525.0;
 const E7: f64 = -1.0 / 40.0;
 
+/// One Dormand–Prince 5(4) step of `h` s from state `s` with acceleration `a`: the 5th-order
+/// state, its acceleration (the FSAL stage) and the embedded error estimate (depth m,
+/// velocity m/s). Dormand & Prince (1980), the tableau above.
+#[inline]
+fn dopri_step<D: Dynamics>(dynamics: &D, s: State, a: f64, h: f64) -> (State, f64, [f64; 2]) {
+    let k1 = [s[1], a];
+    let k2 = deriv(dynamics, axpy(s, h * A21, k1));
+    let y3 = [
+        s[0] + h * (A31 * k1[0] + A32 * k2[0]),
+        s[1] + h * (A31 * k1[1] + A32 * k2[1]),
+    ];
+    let k3 = deriv(dynamics, y3);
+    let y4 = [
+        s[0] + h * (A41 * k1[0] + A42 * k2[0] + A43 * k3[0]),
+        s[1] + h * (A41 * k1[1] + A42 * k2[1] + A43 * k3[1]),
+    ];
+    let k4 = deriv(dynamics, y4);
+    let y5 = [
+        s[0] + h * (A51 * k1[0] + A52 * k2[0] + A53 * k3[0] + A54 * k4[0]),
+        s[1] + h * (A51 * k1[1] + A52 * k2[1] + A53 * k3[1] + A54 * k4[1]),
+    ];
+    let k5 = deriv(dynamics, y5);
+    let y6 = [
+        s[0] + h * (A61 * k1[0] + A62 * k2[0] + A63 * k3[0] + A64 * k4[0] + A65 * k5[0]),
+        s[1] + h * (A61 * k1[1] + A62 * k2[1] + A63 * k3[1] + A64 * k4[1] + A65 * k5[1]),
+    ];
+    let k6 = deriv(dynamics, y6);
+    let s1 = [
+        s[0] + h * (B1 * k1[0] + B3 * k3[0] + B4 * k4[0] + B5 * k5[0] + B6 * k6[0]),
+        s[1] + h * (B1 * k1[1] + B3 * k3[1] + B4 * k4[1] + B5 * k5[1] + B6 * k6[1]),
+    ];
+    let k7 = deriv(dynamics, s1);
+    let err_z = h * (E1 * k1[0] + E3 * k3[0] + E4 * k4[0] + E5 * k5[0] + E6 * k6[0] + E7 * k7[0]);
+    let err_v = h * (E1 * k1[1] + E3 * k3[1] + E4 * k4[1] + E5 * k5[1] + E6 * k6[1] + E7 * k7[1]);
+    (s1, k7[1], [err_z, err_v])
+}
+
+/// A descent that stops where it is, at `t_s` in state `s`, after `steps` steps (the dynamics
+/// could not be integrated further).
+fn gave_up(mut samples: Vec<Sample>, t_s: f64, s: State, steps: usize) -> Descent {
+    samples.push(Sample {
+        t_s,
+        depth_m: s[0],
+        velocity_m_s: s[1],
+    });
+    Descent {
+        samples,
+        outcome: Outcome::GaveUp {
+            time_s: t_s,
+            depth_m: s[0],
+        },
+        steps,
+    }
+}
+
+/// Appends the uniform samples that fall inside the accepted step from `t` (state `s`,
+/// acceleration `a`) to `t + h` (`s1`, `a1`), by cubic Hermite interpolation, stopping at a
+/// touchdown inside the step (which [`end_of_step`] appends); advances `next_sample_t`.
+fn samples_in_step(
+    samples: &mut Vec<Sample>,
+    next_sample_t: &mut f64,
+    interval: f64,
+    depth_m: f64,
+    (t, h): (f64, f64),
+    (s, a): (State, f64),
+    (s1, a1): (State, f64),
+) {
+    let t1 = t + h;
+    let landed_u = if s1[0] >= depth_m {
+        touchdown_fraction(s, a, s1, a1, h, depth_m)
+    } else {
+        1.0
+    };
+    while *next_sample_t < t + landed_u * h && *next_sample_t <= t1 {
+        let u = (*next_sample_t - t) / h;
+        let [z, v] = hermite(s, a, s1, a1, h, u);
+        samples.push(Sample {
+            t_s: *next_sample_t,
+            depth_m: z,
+            velocity_m_s: v,
+        });
+        *next_sample_t += interval;
+    }
+}
+
 /// Adaptive Dormand–Prince 5(4) from rest at the surface with relative tolerance `tolerance`,
 /// samples every `opts.sample_interval_s` by cubic Hermite interpolation inside each step, and
 /// touchdown found inside the last step. Agrees with [`simulate_reference`] at 0.02 s to 1e-6
@@ -434,37 +519,7 @@ pub fn simulate<D: Dynamics>(dynamics: &D, tolerance: f64, opts: &SimOptions) ->
     };
     loop {
         h = h.min(max_step_s);
-        let k1 = [s[1], a];
-        let k2 = deriv(dynamics, axpy(s, h * A21, k1));
-        let y3 = [
-            s[0] + h * (A31 * k1[0] + A32 * k2[0]),
-            s[1] + h * (A31 * k1[1] + A32 * k2[1]),
-        ];
-        let k3 = deriv(dynamics, y3);
-        let y4 = [
-            s[0] + h * (A41 * k1[0] + A42 * k2[0] + A43 * k3[0]),
-            s[1] + h * (A41 * k1[1] + A42 * k2[1] + A43 * k3[1]),
-        ];
-        let k4 = deriv(dynamics, y4);
-        let y5 = [
-            s[0] + h * (A51 * k1[0] + A52 * k2[0] + A53 * k3[0] + A54 * k4[0]),
-            s[1] + h * (A51 * k1[1] + A52 * k2[1] + A53 * k3[1] + A54 * k4[1]),
-        ];
-        let k5 = deriv(dynamics, y5);
-        let y6 = [
-            s[0] + h * (A61 * k1[0] + A62 * k2[0] + A63 * k3[0] + A64 * k4[0] + A65 * k5[0]),
-            s[1] + h * (A61 * k1[1] + A62 * k2[1] + A63 * k3[1] + A64 * k4[1] + A65 * k5[1]),
-        ];
-        let k6 = deriv(dynamics, y6);
-        let s1 = [
-            s[0] + h * (B1 * k1[0] + B3 * k3[0] + B4 * k4[0] + B5 * k5[0] + B6 * k6[0]),
-            s[1] + h * (B1 * k1[1] + B3 * k3[1] + B4 * k4[1] + B5 * k5[1] + B6 * k6[1]),
-        ];
-        let k7 = deriv(dynamics, s1);
-        let err_z =
-            h * (E1 * k1[0] + E3 * k3[0] + E4 * k4[0] + E5 * k5[0] + E6 * k6[0] + E7 * k7[0]);
-        let err_v =
-            h * (E1 * k1[1] + E3 * k3[1] + E4 * k4[1] + E5 * k5[1] + E6 * k6[1] + E7 * k7[1]);
+        let (s1, a1, [err_z, err_v]) = dopri_step(dynamics, s, a, h);
         let err = (err_z.abs() / (tolerance * z_scale)).max(err_v.abs() / (tolerance * v_scale));
         steps += 1;
         if !err.is_finite() || err > 1.0 {
@@ -476,52 +531,27 @@ pub fn simulate<D: Dynamics>(dynamics: &D, tolerance: f64, opts: &SimOptions) ->
             h *= factor;
             if h < 1e-9 || steps >= MAX_ADAPTIVE_STEPS {
                 // The dynamics are not smooth enough to integrate: stop where we are.
-                samples.push(Sample {
-                    t_s: t,
-                    depth_m: s[0],
-                    velocity_m_s: s[1],
-                });
-                return Descent {
-                    samples,
-                    outcome: Outcome::GaveUp {
-                        time_s: t,
-                        depth_m: s[0],
-                    },
-                    steps,
-                };
+                return gave_up(samples, t, s, steps);
             }
             continue;
         }
-        let a1 = k7[1];
-        // Uniform samples inside this step (before a touchdown, which end_of_step appends).
-        let t1 = t + h;
-        let landed_u = if s1[0] >= opts.depth_m {
-            touchdown_fraction(s, a, s1, a1, h, opts.depth_m)
-        } else {
-            1.0
-        };
-        while next_sample_t < t + landed_u * h && next_sample_t <= t1 {
-            let u = (next_sample_t - t) / h;
-            let [z, v] = hermite(s, a, s1, a1, h, u);
-            samples.push(Sample {
-                t_s: next_sample_t,
-                depth_m: z,
-                velocity_m_s: v,
-            });
-            next_sample_t += interval;
-        }
-        if let Some(outcome) = end_of_step(
-            dynamics,
-            Step {
-                t0: t,
-                s0: s,
-                a0: a,
-                h,
-                s1,
-            },
-            opts,
+        samples_in_step(
             &mut samples,
-        ) {
+            &mut next_sample_t,
+            interval,
+            opts.depth_m,
+            (t, h),
+            (s, a),
+            (s1, a1),
+        );
+        let step = Step {
+            t0: t,
+            s0: s,
+            a0: a,
+            h,
+            s1,
+        };
+        if let Some(outcome) = end_of_step(dynamics, step, opts, &mut samples) {
             return Descent {
                 samples,
                 outcome,
@@ -529,21 +559,9 @@ pub fn simulate<D: Dynamics>(dynamics: &D, tolerance: f64, opts: &SimOptions) ->
             };
         }
         if steps >= MAX_ADAPTIVE_STEPS {
-            samples.push(Sample {
-                t_s: t1,
-                depth_m: s1[0],
-                velocity_m_s: s1[1],
-            });
-            return Descent {
-                samples,
-                outcome: Outcome::GaveUp {
-                    time_s: t1,
-                    depth_m: s1[0],
-                },
-                steps,
-            };
+            return gave_up(samples, t + h, s1, steps);
         }
-        t = t1;
+        t += h;
         s = s1;
         a = a1;
         let grow = if err > 0.0 {
