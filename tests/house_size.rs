@@ -31,10 +31,8 @@ const FILE_LIMIT: usize = 800;
 const LONG_FUNCTIONS: &[&str] = &[
     "calibrate/fit/judge.rs::judge",
     "calibrate/fit/mod.rs::calibrate_dives",
-    "cli/buildable.rs::run",
     "cli/cruise.rs::run",
     "cli/live.rs::run",
-    "cli/optimize.rs::run",
     "cli/output.rs::text",
     "ctd/profile.rs::process",
     "deck/cruise.rs::plan_cruise_with_dives",

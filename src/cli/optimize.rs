@@ -247,8 +247,52 @@ pub fn run(args: &OptimizeArgs) -> Result<ExitCode, CliError> {
         validate::depth("--depth", d).map_err(usage)?;
         mission.site.depth_m = d;
     }
-    let mut settings: Settings = settings_of(&mission);
-    // Clap's value parsers already hold both within the mission's ranges.
+    let settings = settings_for(args, &mission)?;
+    if args.buildable {
+        let options = super::buildable::BuildableArgs {
+            target_time: args.target_time,
+            format: args.format,
+            out: args.out.as_ref(),
+            force: args.force,
+        };
+        return super::buildable::run(&options, &mission, &source.display_name(), &settings);
+    }
+    let start = Instant::now();
+    let (set, source_text) = match the_set(args, &mission, &settings, &source.display_name())? {
+        Ok(found) => found,
+        Err(code) => return Ok(code),
+    };
+    let elapsed_ms = start.elapsed().as_secs_f64() * 1e3;
+    let report = report_of(
+        args,
+        &mission,
+        source.display_name(),
+        &set,
+        source_text,
+        elapsed_ms,
+    );
+    let csv = pareto_file::to_csv(&set);
+    let mut to_stderr = false;
+    if let Some(path) = &args.out {
+        to_stderr = super::output::write_out("--out", path, csv.as_bytes(), args.force)?;
+    }
+    let out = match args.format {
+        Format::Text => text(&report, &set, &mission),
+        Format::Json => {
+            serde_json::to_string_pretty(&report).map_err(|e| CliError::Output(e.to_string()))?
+                + "\n"
+        }
+        Format::Csv => csv,
+    };
+    super::output::summary(&out, to_stderr);
+    Ok(ExitCode::from(EXIT_OK))
+}
+
+/// The optimiser's settings: the mission's, with the command line's population, evaluations
+/// and seed (clap's value parsers hold them within the mission's ranges); also checks the
+/// targets.
+fn settings_for(args: &OptimizeArgs, mission: &Mission) -> Result<Settings, CliError> {
+    let mut settings: Settings = settings_of(mission);
     if let Some(p) = args.population {
         settings.population = p;
     }
@@ -260,53 +304,56 @@ pub fn run(args: &OptimizeArgs) -> Result<ExitCode, CliError> {
     }
     positive("--target-time", args.target_time, "h")?;
     positive("--target-subsidence", args.target_subsidence, "mm")?;
-    if args.buildable {
-        let options = super::buildable::BuildableArgs {
-            target_time: args.target_time,
-            format: args.format,
-            out: args.out.as_ref(),
-            force: args.force,
-        };
-        return super::buildable::run(&options, &mission, &source.display_name(), &settings);
+    Ok(settings)
+}
+
+/// The Pareto set and where it came from (`--from FILE` or a fresh NSGA-II run with its
+/// progress on standard error); `Err(exit code)` when no design is feasible (the least
+/// violation said on standard error, exit 1).
+fn the_set(
+    args: &OptimizeArgs,
+    mission: &Mission,
+    settings: &Settings,
+    mission_name: &str,
+) -> Result<Result<(ParetoSet, String), ExitCode>, CliError> {
+    if let Some(path) = &args.from {
+        let set = pareto_file::load(path, mission).map_err(|e| CliError::Usage(e.to_string()))?;
+        return Ok(Ok((set, format!("set from {}", path.display()))));
     }
-
-    let start = Instant::now();
-    let (set, source_text) = match &args.from {
-        Some(path) => {
-            let set =
-                pareto_file::load(path, &mission).map_err(|e| CliError::Usage(e.to_string()))?;
-            let from = format!("set from {}", path.display());
-            (set, from)
+    let meter = crate::messages::Progress::new("optimize: evaluations");
+    let result = optimize::optimize(mission, settings, |p: Progress| {
+        meter.tick_with(p.evaluations, p.budget, || {
+            format!("generation {}", p.generation)
+        });
+    });
+    meter.finish();
+    match result {
+        Ok(set) => {
+            let from = format!(
+                "NSGA-II {} × {}, seed {}",
+                settings.population, settings.evaluations, settings.seed
+            );
+            Ok(Ok((set, from)))
         }
-        None => {
-            let meter = crate::messages::Progress::new("optimize: evaluations");
-            let result = optimize::optimize(&mission, &settings, |p: Progress| {
-                meter.tick_with(p.evaluations, p.budget, || {
-                    format!("generation {}", p.generation)
-                });
-            });
-            meter.finish();
-            match result {
-                Ok(set) => {
-                    let from = format!(
-                        "NSGA-II {} × {}, seed {}",
-                        settings.population, settings.evaluations, settings.seed
-                    );
-                    (set, from)
-                }
-                Err(OptimizeError::Infeasible(least)) => {
-                    crate::messages::error(format!("{}: {least}", source.display_name()));
-                    return Ok(ExitCode::from(EXIT_CHECK_FAILED));
-                }
-                Err(OptimizeError::Settings(e)) => {
-                    return Err(CliError::Usage(format!("{}: {e}", source.display_name())));
-                }
-            }
+        Err(OptimizeError::Infeasible(least)) => {
+            crate::messages::error(format!("{mission_name}: {least}"));
+            Ok(Err(ExitCode::from(EXIT_CHECK_FAILED)))
         }
-    };
-    let elapsed_ms = start.elapsed().as_secs_f64() * 1e3;
+        Err(OptimizeError::Settings(e)) => Err(CliError::Usage(format!("{mission_name}: {e}"))),
+    }
+}
 
-    let exact_result = ExactFront::of(&mission);
+/// The report of a set: its rows, its measure against the exact front (when the mission has
+/// one), the knee and the designs nearest the targets, and its provenance.
+fn report_of(
+    args: &OptimizeArgs,
+    mission: &Mission,
+    mission_file: String,
+    set: &ParetoSet,
+    source: String,
+    elapsed_ms: f64,
+) -> Report {
+    let exact_result = ExactFront::of(mission);
     let exact_front_note = exact_result.as_ref().err().map(ToString::to_string);
     let exact = exact_result.ok();
     let reference = (
@@ -317,12 +364,12 @@ pub fn run(args: &OptimizeArgs) -> Result<ExitCode, CliError> {
         .as_ref()
         .map(|f| metrics::measure(&set.points, f, reference));
     let pick = |idx: Vec<usize>| idx.iter().map(|&i| Row::from(&set.points[i])).collect();
-    let report = Report {
+    Report {
         mission: mission.name.clone(),
-        mission_file: source.display_name(),
+        mission_file,
         model_fingerprint: set.provenance.model_fingerprint.clone(),
         depth_m: mission.site.depth_m,
-        source: source_text,
+        source,
         front: set.points.iter().map(Row::from).collect(),
         hypervolume: measured.map(|m| m.hypervolume),
         hypervolume_exact: measured.map(|m| m.hypervolume_exact),
@@ -347,21 +394,5 @@ pub fn run(args: &OptimizeArgs) -> Result<ExitCode, CliError> {
         seed: set.provenance.seed,
         version: set.provenance.version.clone(),
         elapsed_ms,
-    };
-
-    let csv = pareto_file::to_csv(&set);
-    let mut to_stderr = false;
-    if let Some(path) = &args.out {
-        to_stderr = super::output::write_out("--out", path, csv.as_bytes(), args.force)?;
     }
-    let out = match args.format {
-        Format::Text => text(&report, &set, &mission),
-        Format::Json => {
-            serde_json::to_string_pretty(&report).map_err(|e| CliError::Output(e.to_string()))?
-                + "\n"
-        }
-        Format::Csv => csv,
-    };
-    super::output::summary(&out, to_stderr);
-    Ok(ExitCode::from(EXIT_OK))
 }
