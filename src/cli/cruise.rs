@@ -158,56 +158,10 @@ pub fn run(args: &CruiseArgs) -> Result<ExitCode, CliError> {
         }
         Format::Csv => render::csv(&plan).map_err(|e| CliError::Output(e.to_string()))?,
     };
-    let mut to_stderr = false;
-    if let Some(out) = &args.out {
-        let mut sheets = Vec::new();
-        for s in &plan.stations {
-            let Some(design) = s.design else { continue };
-            let mut station_mission = m.clone();
-            station_mission.site.name = format!(
-                "{} ({:.4}°N {:.4}°E)",
-                s.name, s.latitude_deg, s.longitude_deg
-            );
-            if let (Some(lat), Some(lon), Some(d)) =
-                (s.drop_latitude_deg, s.drop_longitude_deg, s.landing_drift_m)
-            {
-                station_mission.site.name.push_str(&format!(
-                    " · drop at {lat:.5}°N {lon:.5}°E ({d:.0} m upstream)"
-                ));
-                if let (Some(lat), Some(lon)) = (s.surface_latitude_deg, s.surface_longitude_deg) {
-                    station_mission
-                        .site
-                        .name
-                        .push_str(&format!(" · surfaces at {lat:.5}°N {lon:.5}°E"));
-                }
-            }
-            // The drag scale this station was planned with (calibrated on the dives so far).
-            station_mission.drag.scale = s.drag_scale;
-            station_mission.site.depth_m = s.depth_m;
-            let model = Model::new(&station_mission);
-            let mc = (args.monte_carlo > 0).then_some(crate::montecarlo::Options {
-                samples: args.monte_carlo,
-                seed: args.seed,
-                threads: 0,
-            });
-            let sheet = report::prepare(
-                &model,
-                &mission_file,
-                &design,
-                s.depth_m,
-                s.bottom_time_h,
-                mc.as_ref(),
-            )
-            .map_err(|e| CliError::Usage(e.to_string()))?;
-            sheets.push(report::render(&sheet, SheetFormat::Html));
-        }
-        to_stderr = super::output::write_out(
-            "--out",
-            out,
-            render::html(&plan, &sheets).as_bytes(),
-            args.force,
-        )?;
-    }
+    let to_stderr = match &args.out {
+        Some(out) => write_html(args, out, &m, &mission_file, &plan)?,
+        None => false,
+    };
     super::output::summary(&text, to_stderr);
     // Like `check`: 1 when a station has no design or its design fails a check.
     Ok(ExitCode::from(if plan.all_planned {
@@ -215,6 +169,65 @@ pub fn run(args: &CruiseArgs) -> Result<ExitCode, CliError> {
     } else {
         EXIT_CHECK_FAILED
     }))
+}
+
+/// Writes the cruise's printable HTML to `out`: the summary page, then each planned station's
+/// pre-dive sheet with the drag scale it was planned with. Returns whether the table must go
+/// to standard error (the HTML went to standard output).
+fn write_html(
+    args: &CruiseArgs,
+    out: &std::path::Path,
+    m: &mission::Mission,
+    mission_file: &str,
+    plan: &cruise::Cruise,
+) -> Result<bool, CliError> {
+    let mut sheets = Vec::new();
+    for s in &plan.stations {
+        let Some(design) = s.design else { continue };
+        let mut station_mission = m.clone();
+        station_mission.site.name = format!(
+            "{} ({:.4}°N {:.4}°E)",
+            s.name, s.latitude_deg, s.longitude_deg
+        );
+        if let (Some(lat), Some(lon), Some(d)) =
+            (s.drop_latitude_deg, s.drop_longitude_deg, s.landing_drift_m)
+        {
+            station_mission.site.name.push_str(&format!(
+                " · drop at {lat:.5}°N {lon:.5}°E ({d:.0} m upstream)"
+            ));
+            if let (Some(lat), Some(lon)) = (s.surface_latitude_deg, s.surface_longitude_deg) {
+                station_mission
+                    .site
+                    .name
+                    .push_str(&format!(" · surfaces at {lat:.5}°N {lon:.5}°E"));
+            }
+        }
+        // The drag scale this station was planned with (calibrated on the dives so far).
+        station_mission.drag.scale = s.drag_scale;
+        station_mission.site.depth_m = s.depth_m;
+        let model = Model::new(&station_mission);
+        let mc = (args.monte_carlo > 0).then_some(crate::montecarlo::Options {
+            samples: args.monte_carlo,
+            seed: args.seed,
+            threads: 0,
+        });
+        let sheet = report::prepare(
+            &model,
+            mission_file,
+            &design,
+            s.depth_m,
+            s.bottom_time_h,
+            mc.as_ref(),
+        )
+        .map_err(|e| CliError::Usage(e.to_string()))?;
+        sheets.push(report::render(&sheet, SheetFormat::Html));
+    }
+    super::output::write_out(
+        "--out",
+        out,
+        render::html(plan, &sheets).as_bytes(),
+        args.force,
+    )
 }
 
 /// Reads and plans a station list for the planner (no Monte Carlo): bad input as for `cruise`.

@@ -1,10 +1,13 @@
 //! The cruise plan as text, CSV, JSON and one printable HTML (a pre-dive sheet per station and
 //! a summary page with the timeline). Pure: values in, text out.
 
+mod html;
+
 use std::fmt::Write as _;
 
+pub use html::{html, timeline_svg};
+
 use super::cruise::{Cruise, StationPlan};
-use crate::html::escape_html;
 use crate::montecarlo::MonteCarlo;
 
 /// Binomial standard error of a failure fraction `p` from `n` samples: `sqrt(p(1−p)/n)`; with
@@ -29,11 +32,14 @@ pub fn worst_failure(mc: &MonteCarlo) -> (&'static str, f64) {
     .fold(("sinks", f.sinks), |a, b| if b.1 > a.1 { b } else { a })
 }
 
-fn h(v: Option<f64>) -> String {
+/// Hours with two decimals, or the missing mark.
+pub(super) fn h(v: Option<f64>) -> String {
     crate::format::fixed(v, 2)
 }
 
-fn p_fail(s: &StationPlan) -> String {
+/// The largest Monte Carlo failure probability of a station with its standard error, for a
+/// table cell.
+pub(super) fn p_fail(s: &StationPlan) -> String {
     match &s.monte_carlo {
         Some(mc) => {
             let (name, p) = worst_failure(mc);
@@ -399,225 +405,4 @@ pub fn csv(c: &Cruise) -> Result<String, csv::Error> {
     }
     let bytes = w.into_inner().map_err(|e| e.into_error())?;
     Ok(String::from_utf8_lossy(&bytes).into_owned())
-}
-
-/// The timeline as inline SVG: one bar per station on the ship's clock (transit, deployment,
-/// descent, bottom, ascent, recovery).
-pub fn timeline_svg(c: &Cruise) -> String {
-    let total = c
-        .stations
-        .iter()
-        .filter_map(|s| s.depart_at_h.or(s.surfaced_at_h).or(Some(s.drop_at_h)))
-        .fold(0.0_f64, f64::max)
-        .max(1.0);
-    let row = 22.0;
-    let (left, width) = (140.0, 600.0);
-    let height = row * c.stations.len() as f64 + 40.0;
-    let x = |t: f64| left + width * t / total;
-    let mut svg = format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{:.0}\" height=\"{height:.0}\" \
-         font-family=\"sans-serif\" font-size=\"11\">\n",
-        left + width + 20.0
-    );
-    for (i, s) in c.stations.iter().enumerate() {
-        let y = 10.0 + row * i as f64;
-        let _ = writeln!(
-            svg,
-            "<text x=\"4\" y=\"{:.1}\">{}</text>",
-            y + 13.0,
-            escape_html(&s.name)
-        );
-        let t0 = s.drop_at_h;
-        let on_station = (s.design.is_some()).then_some(c.station_overhead_h / 2.0);
-        let mut t = s.arrive_at_h - s.transit_h;
-        for (dt, colour, what) in [
-            (Some(s.transit_h), "#cccccc", "transit"),
-            (on_station, "#44aa99", "deployment"),
-        ] {
-            if let Some(dt) = dt.filter(|&x| x > 0.0) {
-                let _ = writeln!(
-                    svg,
-                    "<rect x=\"{:.1}\" y=\"{y:.1}\" width=\"{:.1}\" height=\"16\" fill=\"{colour}\"><title>{what} {dt:.2} h</title></rect>",
-                    x(t),
-                    (x(t + dt) - x(t)).max(0.5)
-                );
-            }
-            t += dt.unwrap_or(0.0);
-        }
-        let parts = [
-            (s.descent_time_h, "#4477aa", "descent"),
-            (
-                s.bottom_time_h.filter(|_| s.design.is_some()),
-                "#999999",
-                "bottom",
-            ),
-            (s.ascent_time_h, "#ee7733", "ascent"),
-            (
-                on_station.filter(|_| s.surfaced_at_h.is_some()),
-                "#44aa99",
-                "recovery",
-            ),
-        ];
-        let mut t = t0;
-        for (dt, colour, what) in parts {
-            if let Some(dt) = dt {
-                let _ = writeln!(
-                    svg,
-                    "<rect x=\"{:.1}\" y=\"{y:.1}\" width=\"{:.1}\" height=\"16\" fill=\"{colour}\"><title>{what} {dt:.2} h</title></rect>",
-                    x(t),
-                    (x(t + dt) - x(t)).max(0.5)
-                );
-                t += dt;
-            }
-        }
-        if s.design.is_none() {
-            let _ = writeln!(
-                svg,
-                "<text x=\"{:.1}\" y=\"{:.1}\">not planned</text>",
-                x(t0),
-                y + 13.0
-            );
-        }
-    }
-    let y = 10.0 + row * c.stations.len() as f64 + 14.0;
-    let _ = writeln!(
-        svg,
-        "<text x=\"{left}\" y=\"{y:.1}\">0 h</text><text x=\"{:.1}\" y=\"{y:.1}\" text-anchor=\"end\">{total:.1} h</text>",
-        left + width
-    );
-    svg.push_str("</svg>");
-    svg
-}
-
-/// One printable HTML: the cruise summary page (table and timeline), then `sheets` — each
-/// station's pre-dive sheet as the face that calls this rendered it (`report::render`) — one page
-/// each.
-pub fn html(c: &Cruise, sheets: &[String]) -> String {
-    let style = sheets
-        .first()
-        .and_then(|s| {
-            let a = s.find("<style>")? + "<style>".len();
-            let b = s.find("</style>")?;
-            s.get(a..b).map(str::to_string)
-        })
-        .unwrap_or_default();
-    let mut o = String::new();
-    let _ = write!(
-        o,
-        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>Cruise plan: {}</title>\n<style>{style}\n\
-         section.page {{ page-break-after: always; break-after: page; }}\n</style>\n</head>\n<body>\n",
-        escape_html(&c.mission)
-    );
-    let _ = writeln!(
-        o,
-        "<section class=\"page\">\n<h1>Cruise plan: {}</h1>\n<p>{} stations; weight stacks {}.</p>",
-        escape_html(&c.mission),
-        c.stations.len(),
-        if c.weights_recovered {
-            "recovered"
-        } else {
-            "stay on the seabed"
-        }
-    );
-    o.push_str("<table>\n<tr><th>#</th><th>station</th><th>depth m</th><th>spheres</th><th>ballast kg</th><th>plate m²</th><th>descent h</th><th>bottom h</th><th>ascent h</th><th>transit nm</th><th>transit h</th><th>drop at h</th><th>surfaced at h</th><th>checks</th><th>P(fail) largest</th></tr>\n");
-    for (i, s) in c.stations.iter().enumerate() {
-        let d = s.design;
-        let _ = writeln!(
-            o,
-            "<tr><td>{}</td><td>{}</td><td>{:.0}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.1}</td><td>{:.2}</td><td>{:.2}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
-            i + 1,
-            escape_html(&s.name),
-            s.depth_m,
-            d.map_or(crate::format::MISSING.into(), |d| d.spheres.to_string()),
-            d.map_or(crate::format::MISSING.into(), |d| format!(
-                "{:.1}",
-                d.ballast_kg
-            )),
-            d.map_or(crate::format::MISSING.into(), |d| format!(
-                "{:.2}",
-                d.plate_area_m2
-            )),
-            h(s.descent_time_h),
-            h(s.bottom_time_h),
-            h(s.ascent_time_h),
-            s.transit_nm,
-            s.transit_h,
-            s.drop_at_h,
-            h(s.surfaced_at_h),
-            if d.is_none() {
-                "not planned"
-            } else if s.all_checks_pass {
-                "✓ all pass"
-            } else {
-                "✗ FAIL"
-            },
-            escape_html(&p_fail(s))
-        );
-    }
-    o.push_str("</table>\n<h2>Where to drop, where it surfaces</h2>\n<table>\n<tr><th>station</th><th>station position</th><th>drop at</th><th>drift down m</th><th>surfaces at</th><th>from the drop m</th><th>drag scale</th><th>learned from</th></tr>\n");
-    let pos = |lat: Option<f64>, lon: Option<f64>| match (lat, lon) {
-        (Some(a), Some(b)) => format!("{a:.5}°N {b:.5}°E"),
-        _ => "—".to_string(),
-    };
-    for s in &c.stations {
-        let _ = writeln!(
-            o,
-            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
-            escape_html(&s.name),
-            pos(Some(s.latitude_deg), Some(s.longitude_deg)),
-            pos(s.drop_latitude_deg, s.drop_longitude_deg),
-            s.landing_drift_m.map_or("—".into(), |d| format!("{d:.0}")),
-            pos(s.surface_latitude_deg, s.surface_longitude_deg),
-            s.drift_m.map_or("—".into(), |d| format!("{d:.0}")),
-            crate::mission::validate::fmt_value(s.drag_scale),
-            if s.calibrated_from.is_empty() {
-                "—".to_string()
-            } else {
-                escape_html(&s.calibrated_from.join(", "))
-            }
-        );
-    }
-    o.push_str("</table>\n");
-    if !c.shortfall.is_empty() {
-        o.push_str("<h2>Shortfall: bring these besides the inventory</h2>\n<ul>\n");
-        for s in &c.shortfall {
-            let _ = writeln!(o, "<li>{} × {}</li>", s.count, escape_html(&s.item));
-        }
-        o.push_str("</ul>\n");
-    }
-    let _ = writeln!(
-        o,
-        "<h2>Timeline</h2>\n<p>Ship time from the start{}: {} h; transit at {} kn, {} h on each station besides the dive.</p>",
-        c.start_utc
-            .as_ref()
-            .map_or(String::new(), |u| format!(" ({})", escape_html(u))),
-        h(c.total_time_h),
-        crate::mission::validate::fmt_value(c.speed_kn),
-        crate::mission::validate::fmt_value(c.station_overhead_h)
-    );
-    o.push_str(&timeline_svg(c));
-    o.push('\n');
-    for s in &c.stations {
-        for w in &s.warnings {
-            let _ = writeln!(
-                o,
-                "<p>warning ({}): {}</p>",
-                escape_html(&s.name),
-                escape_html(w)
-            );
-        }
-    }
-    o.push_str("</section>\n");
-    for sheet in sheets {
-        let body = sheet
-            .find("<body>")
-            .and_then(|a| {
-                let b = sheet.rfind("</body>")?;
-                sheet.get(a + "<body>".len()..b)
-            })
-            .unwrap_or(sheet);
-        let _ = writeln!(o, "<section class=\"page\">{body}</section>");
-    }
-    o.push_str("</body>\n</html>\n");
-    o
 }
