@@ -148,14 +148,15 @@ fn the_ship_steams_between_stations_along_great_circles() {
             (f(a, "latitude_deg"), f(a, "longitude_deg")),
             (f(b, "latitude_deg"), f(b, "longitude_deg")),
         ) / 1852.0;
-        assert!((f(b, "transit_nm") - nm).abs() < 1e-9, "{nm} {b}");
-        assert!((f(b, "transit_h") - nm / 10.0).abs() < 1e-9);
+        // JSON gives nautical miles to 3 decimals and hours to 4.
+        assert!((f(b, "transit_nm") - nm).abs() < 6e-4, "{nm} {b}");
+        assert!((f(b, "transit_h") - nm / 10.0).abs() < 2e-4);
         // Leave the last station, steam, then an hour to deploy before the drop.
-        assert!((f(b, "arrive_at_h") - f(a, "depart_at_h") - f(b, "transit_h")).abs() < 1e-9);
-        assert!((f(b, "drop_at_h") - f(b, "arrive_at_h") - 1.0).abs() < 1e-9);
+        assert!((f(b, "arrive_at_h") - f(a, "depart_at_h") - f(b, "transit_h")).abs() < 2e-4);
+        assert!((f(b, "drop_at_h") - f(b, "arrive_at_h") - 1.0).abs() < 2e-4);
         // The lander's dive: descent, bottom time and ascent.
         let dive = f(b, "descent_time_h") + f(b, "bottom_time_h") + f(b, "ascent_time_h");
-        assert!((f(b, "surfaced_at_h") - f(b, "drop_at_h") - dive).abs() < 1e-9);
+        assert!((f(b, "surfaced_at_h") - f(b, "drop_at_h") - dive).abs() < 3e-4);
         last = f(b, "depart_at_h");
     }
     assert!(f(&st[1], "transit_nm") > 10.0);
@@ -178,7 +179,7 @@ fn the_ship_steams_between_stations_along_great_circles() {
         "json",
     ]);
     let transit: f64 = st.iter().map(|s| f(s, "transit_h")).sum();
-    assert!((f(&s, "total_time_h") - (f(&v, "total_time_h") + transit - 10.0)).abs() < 1e-9);
+    assert!((f(&s, "total_time_h") - (f(&v, "total_time_h") + transit - 10.0)).abs() < 1e-3);
     let bad = write(
         &dir,
         "bad.toml",
@@ -316,23 +317,26 @@ fn with_a_current_the_drop_point_is_upstream_so_the_lander_lands_on_the_station(
     ]);
     assert_eq!(code, 0, "{err}");
     let a = &c.stations[0];
-    let drop = format!(
-        "drop at {:.5}°N {:.5}°E",
-        a.drop_latitude_deg.unwrap(),
-        a.drop_longitude_deg.unwrap()
+    let dm = |lat: Option<f64>, lon: Option<f64>| {
+        lander::geo::format_dm(lander::geo::LatLon {
+            latitude_deg: lat.unwrap(),
+            longitude_deg: lon.unwrap(),
+        })
+    };
+    // The text gives both in degrees and decimal minutes, as the bridge reads them.
+    let drop_dm = format!("drop at {}", dm(a.drop_latitude_deg, a.drop_longitude_deg));
+    let up_dm = format!(
+        "surfaces at {}",
+        dm(a.surface_latitude_deg, a.surface_longitude_deg)
     );
-    let up = format!(
-        "surfaces at {:.5}°N {:.5}°E",
-        a.surface_latitude_deg.unwrap(),
-        a.surface_longitude_deg.unwrap()
-    );
-    assert!(out.contains(&drop), "{drop} in {out}");
-    assert!(out.contains(&up), "{up} in {out}");
+    assert!(out.contains(&drop_dm), "{drop_dm} in {out}");
+    assert!(out.contains(&up_dm), "{up_dm} in {out}");
+
     let html = std::fs::read_to_string(html).unwrap();
     assert!(html.contains("<th>drop at</th>"));
     // The station's pre-dive sheet names the drop point in its site line.
     assert!(
-        html.contains(&format!("{drop} (")),
+        html.contains(&format!("{} (", lander::html::escape_html(&drop_dm))),
         "drop point on the sheet"
     );
 }
@@ -497,4 +501,114 @@ fn check_and_buildable_take_every_count_at_its_maximum_and_four_weight_kinds() {
             }
         }
     }
+}
+
+#[test]
+fn ship_time_is_steaming_plus_time_on_station_and_unplanned_stations_are_not_steamed_to() {
+    let fifty = "assets/cruise/western-pacific-50-stations.csv";
+    let (code, v) = json(&["cruise", fifty, "--monte-carlo", "0", "--format", "json"]);
+    assert_eq!(
+        code, 1,
+        "most of the fifty cannot be loaded from the shipped deck"
+    );
+    let f = |s: &Value, k: &str| s[k].as_f64().unwrap();
+    let st = v["stations"].as_array().unwrap();
+    let planned: Vec<&Value> = st.iter().filter(|s| !s["spheres"].is_null()).collect();
+    assert!(
+        planned.len() >= 2 && planned.len() < st.len(),
+        "{}",
+        planned.len()
+    );
+    // Not planned: the ship does not go there.
+    for s in st.iter().filter(|s| s["spheres"].is_null()) {
+        assert_eq!(f(s, "transit_nm"), 0.0, "{s}");
+        assert_eq!(f(s, "transit_h"), 0.0, "{s}");
+    }
+    // Between the stations dived it steams from where one lander surfaced to the next drop.
+    for w in planned.windows(2) {
+        let nm = great_circle_m(
+            (
+                f(w[0], "surface_latitude_deg"),
+                f(w[0], "surface_longitude_deg"),
+            ),
+            (f(w[1], "drop_latitude_deg"), f(w[1], "drop_longitude_deg")),
+        ) / 1852.0;
+        assert!((f(w[1], "transit_nm") - nm).abs() < 1e-3, "{nm} {}", w[1]);
+    }
+    let steaming_h: f64 = st.iter().map(|s| f(s, "transit_h")).sum();
+    let on_station_h: f64 = planned
+        .iter()
+        .map(|s| f(s, "depart_at_h") - f(s, "arrive_at_h"))
+        .sum();
+    let total = f(&v, "total_time_h");
+    assert!((f(&v, "steaming_h") - steaming_h).abs() < 1e-3);
+    assert!((f(&v, "on_station_h") - on_station_h).abs() < 1e-3);
+    assert!(
+        (total - (steaming_h + on_station_h)).abs() < 0.05 * total,
+        "{total} vs {steaming_h} + {on_station_h}"
+    );
+    // Each dived station: the overhead and the dive.
+    for s in &planned {
+        let dive = f(s, "surfacing_time_h") + f(&v, "station_overhead_h");
+        assert!((f(s, "depart_at_h") - f(s, "arrive_at_h") - dive).abs() < 1e-3);
+    }
+    let (_, out, _) = run(&["cruise", fifty, "--monte-carlo", "0"]);
+    assert!(
+        out.contains(&format!(
+            "Ship time: {total:.2} h ({:.1} d) = steaming {:.2} h",
+            total / 24.0,
+            f(&v, "steaming_h")
+        )),
+        "{out}"
+    );
+}
+
+#[test]
+fn the_monte_carlo_range_in_the_help_is_the_one_accepted() {
+    let (code, out, _) = run(&["cruise", "--help"]);
+    assert_eq!(code, 0);
+    let max = lander::montecarlo::MAX_SAMPLES;
+    assert!(out.contains(&format!("(0-{max}; 0: none)")), "{out}");
+    let over = (max + 1).to_string();
+    let (code, _, err) = run(&["cruise", STATIONS, "--monte-carlo", &over]);
+    assert_eq!(code, 2);
+    assert!(err.contains(&format!("from 0 to {max}")), "{err}");
+}
+
+#[test]
+fn json_numbers_carry_no_float_noise() {
+    let (_, out, _) = run(&[
+        "cruise",
+        STATIONS,
+        "--monte-carlo",
+        "200",
+        "--format",
+        "json",
+    ]);
+    // No number has more decimals than the finest quantity (degrees, to 6).
+    let mut digits = 0;
+    let mut after_point = false;
+    for ch in out.chars() {
+        if ch == '.' {
+            after_point = true;
+            digits = 0;
+        } else if ch.is_ascii_digit() && after_point {
+            digits += 1;
+            assert!(digits <= 6, "a number with more than 6 decimals in {out}");
+        } else {
+            after_point = false;
+        }
+    }
+    let v: Value = serde_json::from_str(&out).unwrap();
+    let margin = &v["stations"][0]["deck_checks"][0]["margin"];
+    assert_eq!(
+        margin
+            .to_string()
+            .split('.')
+            .nth(1)
+            .map_or(0, str::len)
+            .min(1),
+        1
+    );
+    assert!(!margin.to_string().contains("99999"), "{margin}");
 }

@@ -34,7 +34,7 @@ pub struct CruiseArgs {
     /// Replace an output file even if it is read-only.
     #[arg(long)]
     pub force: bool,
-    /// Monte Carlo samples per station (0-10000000; 0: none).
+    /// Monte Carlo samples per station (0-1000000; 0: none).
     #[arg(long, value_name = "N", default_value_t = 10_000)]
     pub monte_carlo: usize,
     /// Seed of the Monte Carlo.
@@ -154,7 +154,7 @@ pub fn run(args: &CruiseArgs) -> Result<ExitCode, CliError> {
     let text = match args.format {
         Format::Text => render::text(&plan, &inventory),
         Format::Json => {
-            serde_json::to_string_pretty(&plan).map_err(|e| CliError::Output(e.to_string()))? + "\n"
+            cruise::json::to_json(&plan).map_err(|e| CliError::Output(e.to_string()))?
         }
         Format::Csv => render::csv(&plan).map_err(|e| CliError::Output(e.to_string()))?,
     };
@@ -186,20 +186,22 @@ fn write_html(
         let Some(design) = s.design else { continue };
         let mut station_mission = m.clone();
         station_mission.site.name = format!(
-            "{} ({:.4}°N {:.4}°E)",
-            s.name, s.latitude_deg, s.longitude_deg
+            "{} ({})",
+            s.name,
+            render::dm(s.latitude_deg, s.longitude_deg)
         );
         if let (Some(lat), Some(lon), Some(d)) =
             (s.drop_latitude_deg, s.drop_longitude_deg, s.landing_drift_m)
         {
             station_mission.site.name.push_str(&format!(
-                " · drop at {lat:.5}°N {lon:.5}°E ({d:.0} m upstream)"
+                " · drop at {} ({d:.0} m upstream)",
+                render::dm(lat, lon)
             ));
             if let (Some(lat), Some(lon)) = (s.surface_latitude_deg, s.surface_longitude_deg) {
                 station_mission
                     .site
                     .name
-                    .push_str(&format!(" · surfaces at {lat:.5}°N {lon:.5}°E"));
+                    .push_str(&format!(" · surfaces at {}", render::dm(lat, lon)));
             }
         }
         // The drag scale this station was planned with (calibrated on the dives so far).

@@ -24,6 +24,7 @@
 //! and takes that loading out of the stock.
 
 mod clock;
+pub mod json;
 mod shortfall;
 mod station;
 
@@ -139,7 +140,8 @@ pub struct StationPlan {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub monte_carlo: Option<MonteCarlo>,
     /// Great-circle distance the ship steams to this station's drop point from where the
-    /// previous lander surfaced (or the previous station), nautical miles (0 for the first).
+    /// previous lander surfaced, nautical miles (0 for the first, and for a station that is
+    /// not planned: the ship does not go there).
     pub transit_nm: f64,
     /// Its time at `[ship] speed_kn`, h.
     pub transit_h: f64,
@@ -180,8 +182,18 @@ pub struct Cruise {
     pub stock_end: Stock,
     /// Whether the weight stacks come back.
     pub weights_recovered: bool,
-    /// Ship time from the start (at the first station) to leaving the last, h.
+    /// Ship time from the start (at the first station dived, or the ship's start position) to
+    /// leaving the last station dived, h: `steaming_h` + `on_station_h`. `None` when a dive
+    /// does not surface or has no bottom time.
     pub total_time_h: Option<f64>,
+    /// Great-circle distance steamed between the stations dived (from where each lander
+    /// surfaced to the next drop point), nautical miles; stations not planned are not
+    /// steamed to.
+    pub steaming_nm: f64,
+    /// Its time at `speed_kn`, h.
+    pub steaming_h: f64,
+    /// Ship time on the stations dived (deployment, the dive, recovery), h.
+    pub on_station_h: Option<f64>,
     /// The start as a UTC time, when given.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub start_utc: Option<String>,
@@ -289,6 +301,9 @@ struct Voyage<'a> {
     first_unloadable: Option<usize>,
     clock_h: Option<f64>,
     here: Option<(f64, f64)>,
+    steaming_nm: f64,
+    steaming_h: f64,
+    on_station_h: f64,
 }
 
 impl<'a> Voyage<'a> {
@@ -341,9 +356,18 @@ impl<'a> Voyage<'a> {
         }
     }
 
-    /// The ship's clock: steam from where the last lander surfaced to this drop point, deploy,
-    /// dive, recover.
+    /// The ship's clock: steam from where the last lander surfaced (or the ship's start
+    /// position) to this drop point, deploy, dive, recover. A station without a design is not
+    /// steamed to: the ship stays where it is and the clock does not move.
     fn steam(&mut self, p: &mut StationPlan, s: &Station) {
+        if p.design.is_none() {
+            if let Some(t) = self.clock_h {
+                p.arrive_at_h = t;
+                p.drop_at_h = t;
+                p.depart_at_h = Some(t);
+            }
+            return;
+        }
         let target = (
             p.drop_latitude_deg.unwrap_or(s.latitude_deg),
             p.drop_longitude_deg.unwrap_or(s.longitude_deg),
@@ -357,23 +381,21 @@ impl<'a> Voyage<'a> {
                 .zip(p.surface_longitude_deg)
                 .unwrap_or(target),
         );
+        self.steaming_nm += p.transit_nm;
+        self.steaming_h += p.transit_h;
+        let Some(t) = self.clock_h else {
+            return;
+        };
         let overhead_h = self.overhead_h;
-        if let Some(t) = self.clock_h {
-            p.arrive_at_h = t + p.transit_h;
-            if p.design.is_some() {
-                p.drop_at_h = p.arrive_at_h + overhead_h / 2.0;
-                p.surfaced_at_h = p.surfacing_time_h.map(|d| p.drop_at_h + d);
-                p.depart_at_h = p.surfaced_at_h.map(|x| x + overhead_h / 2.0);
-            } else {
-                // Not dived: the ship passes through.
-                p.drop_at_h = p.arrive_at_h;
-                p.depart_at_h = Some(p.arrive_at_h);
-            }
-            p.drop_utc = self
-                .options
-                .start_unix_s
-                .map(|s0| utc_text(s0 + (p.drop_at_h * 3600.0).round() as i64));
-        }
+        p.arrive_at_h = t + p.transit_h;
+        p.drop_at_h = p.arrive_at_h + overhead_h / 2.0;
+        p.surfaced_at_h = p.surfacing_time_h.map(|d| p.drop_at_h + d);
+        p.depart_at_h = p.surfaced_at_h.map(|x| x + overhead_h / 2.0);
+        p.drop_utc = self
+            .options
+            .start_unix_s
+            .map(|s0| utc_text(s0 + (p.drop_at_h * 3600.0).round() as i64));
+        self.on_station_h += p.depart_at_h.map_or(0.0, |d| d - p.arrive_at_h);
         self.clock_h = p.depart_at_h;
     }
 
@@ -453,6 +475,9 @@ pub fn plan_cruise_with_dives(
         first_unloadable: None,
         clock_h: Some(0.0),
         here: None,
+        steaming_nm: 0.0,
+        steaming_h: 0.0,
+        on_station_h: 0.0,
     };
     for (i, s) in stations.iter().enumerate() {
         v.station(i, s, dives.get(i).and_then(Option::as_ref));
@@ -484,6 +509,9 @@ pub fn plan_cruise_with_dives(
         stock_end: v.stock,
         weights_recovered: inv.weights_recovered,
         total_time_h: v.clock_h,
+        steaming_nm: v.steaming_nm,
+        steaming_h: v.steaming_h,
+        on_station_h: v.clock_h.map(|_| v.on_station_h),
         start_utc: options.start_unix_s.map(utc_text),
         speed_kn: v.speed_kn,
         station_overhead_h: v.overhead_h,

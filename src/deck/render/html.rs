@@ -214,7 +214,7 @@ fn stations_table(o: &mut String, c: &Cruise) {
 fn positions_table(o: &mut String, c: &Cruise) {
     o.push_str("</table>\n<h2>Where to drop, where it surfaces</h2>\n<table>\n<tr><th>station</th><th>station position</th><th>drop at</th><th>drift down m</th><th>surfaces at</th><th>from the drop m</th><th>drag scale</th><th>learned from</th></tr>\n");
     let pos = |lat: Option<f64>, lon: Option<f64>| match (lat, lon) {
-        (Some(a), Some(b)) => format!("{a:.5}°N {b:.5}°E"),
+        (Some(a), Some(b)) => super::dm(a, b),
         _ => "—".to_string(),
     };
     for s in &c.stations {

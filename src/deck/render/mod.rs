@@ -32,6 +32,15 @@ pub fn worst_failure(mc: &MonteCarlo) -> (&'static str, f64) {
     .fold(("sinks", f.sinks), |a, b| if b.1 > a.1 { b } else { a })
 }
 
+/// A position in degrees and decimal minutes (`16°57.612'N 134°50.532'E`), as the bridge reads
+/// it.
+pub fn dm(latitude_deg: f64, longitude_deg: f64) -> String {
+    crate::geo::format_dm(crate::geo::LatLon {
+        latitude_deg,
+        longitude_deg,
+    })
+}
+
 /// Hours with two decimals, or the missing mark.
 pub(super) fn h(v: Option<f64>) -> String {
     crate::format::fixed(v, 2)
@@ -150,11 +159,10 @@ fn station_text(o: &mut String, i: usize, s: &StationPlan) {
     let _ = writeln!(o);
     let _ = writeln!(
         o,
-        "{} {} ({:.4}°N {:.4}°E, {:.0} m): {}",
+        "{} {} ({}, {:.0} m): {}",
         i + 1,
         s.name,
-        s.latitude_deg,
-        s.longitude_deg,
+        dm(s.latitude_deg, s.longitude_deg),
         s.depth_m,
         match s.design {
             Some(_) => format!("{} buildable designs in its Pareto set", s.pareto_designs),
@@ -197,12 +205,14 @@ fn station_text(o: &mut String, i: usize, s: &StationPlan) {
     {
         let _ = writeln!(
             o,
-            "  drop at {lat:.5}°N {lon:.5}°E: drifts {d:.0} m on the way down and lands on the station"
+            "  drop at {}: drifts {d:.0} m on the way down and lands on the station",
+            dm(lat, lon)
         );
         if let (Some(lat), Some(lon)) = (s.surface_latitude_deg, s.surface_longitude_deg) {
             let _ = writeln!(
                 o,
-                "  surfaces at {lat:.5}°N {lon:.5}°E{}",
+                "  surfaces at {}{}",
+                dm(lat, lon),
                 s.drift_m
                     .map_or(String::new(), |d| format!(", {d:.0} m from the drop"))
             );
@@ -286,25 +296,27 @@ fn inventory_text(o: &mut String, c: &Cruise, inventory: &super::inventory::Inve
     }
 }
 
-/// Writes the ship time of the whole cruise and how many stations are not planned to `o`.
+/// Writes the ship time of the whole cruise (steaming plus time on station) and how many
+/// stations are not planned to `o`.
 fn totals_text(o: &mut String, c: &Cruise) {
-    let transit_nm: f64 = c.stations.iter().map(|s| s.transit_nm).sum();
-    let transit_h: f64 = c.stations.iter().map(|s| s.transit_h).sum();
-    match c.total_time_h {
-        Some(t) => {
+    let dived = c.stations.iter().filter(|s| s.design.is_some()).count();
+    match (c.total_time_h, c.on_station_h) {
+        (Some(t), Some(on)) => {
             let _ = writeln!(
                 o,
-                "Ship time, start{} to leaving the last station: {t:.2} h ({:.1} d): transit {transit_nm:.1} nm \
-                 in {transit_h:.2} h at {} kn, {} h on each station besides the dive",
+                "Ship time{}: {t:.2} h ({:.1} d) = steaming {:.2} h ({:.1} nm at {} kn) + {on:.2} h \
+                 on {dived} stations (the dives and {} h each besides)",
                 c.start_utc
                     .as_ref()
-                    .map_or(String::new(), |u| format!(" {u}")),
+                    .map_or(String::new(), |u| format!(" from {u}")),
                 t / 24.0,
+                c.steaming_h,
+                c.steaming_nm,
                 crate::mission::validate::fmt_value(c.speed_kn),
                 crate::mission::validate::fmt_value(c.station_overhead_h)
             );
         }
-        None => {
+        _ => {
             let _ = writeln!(
                 o,
                 "Ship time: not known (a station's dive does not surface or has no planned bottom time)"
@@ -317,10 +329,16 @@ fn totals_text(o: &mut String, c: &Cruise) {
             .iter()
             .filter(|s| s.design.is_none() || !s.all_checks_pass)
             .count();
+        let skipped = c.stations.len() - dived;
         let _ = writeln!(
             o,
-            "{n} of {} stations are not planned (no design, or a check fails)",
-            c.stations.len()
+            "{n} of {} stations are not planned (no design, or a check fails){}",
+            c.stations.len(),
+            if skipped > 0 {
+                format!("; the ship does not steam to the {skipped} without a design")
+            } else {
+                String::new()
+            }
         );
     }
 }
