@@ -18,6 +18,7 @@ pub mod html;
 pub mod input;
 pub mod live;
 pub mod load;
+pub mod locate;
 pub mod messages;
 pub mod mission;
 pub mod montecarlo;

@@ -37,9 +37,10 @@ const LAYERS: &[(&str, &[&str])] = &[
             "live::track",
             "live::session",
             "live::synth",
+            "locate",
         ],
     ),
-    ("ship data", &["ctd", "live::sentence"]),
+    ("ship data", &["ctd", "live::sentence", "locate::survey"]),
     ("physics", &["physics"]),
     (
         "data",

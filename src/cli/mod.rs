@@ -10,6 +10,7 @@ pub mod cruise;
 pub mod ctd;
 pub mod fit;
 pub mod live;
+pub mod locate;
 pub mod man;
 pub mod migrate;
 pub mod optimize;
@@ -89,6 +90,10 @@ pub enum Command {
     Live(live::LiveArgs),
     /// Turn a recorded USBL feed into a dive log (time_s,depth_m) with the live parser and filter.
     ImportTrack(live::ImportTrackArgs),
+    /// Find the lander on the seabed from a relocation survey's ranges (SIO, WHOI or the deck
+    /// box's RNG: recordings): position, depth, sound speed, 95 % bounds, drift; or plan the
+    /// survey to steam (--plan, GPX for the chart plotter).
+    Locate(locate::LocateArgs),
     /// Compare the model's descent with a dive log: RMS and largest error, steady speed, landing.
     Compare(compare::CompareArgs),
     /// Fit the model to dive logs and write a calibrated mission: the drag scale, the weight
@@ -147,6 +152,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
         Some(Command::Migrate(a)) => migrate::run(&a),
         Some(Command::Live(a)) => live::run(&a),
         Some(Command::ImportTrack(a)) => live::run_import(&a),
+        Some(Command::Locate(a)) => locate::run(&a),
         None => tui::run_default(&cli.display),
     }
 }
