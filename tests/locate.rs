@@ -466,3 +466,37 @@ fn the_plan_command_writes_a_gpx_file_where_told() {
     let err = String::from_utf8(o.get_output().stderr.clone()).unwrap();
     assert!(err.contains("--depth"), "{err}");
 }
+
+#[test]
+fn shipped_surveys_are_current() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/locate");
+    let plan = synth::generate(&SurveySpec::example());
+    let line = synth::generate(&SurveySpec {
+        pattern: Pattern::Line {
+            length_m: 3000.0,
+            offset_m: 500.0,
+        },
+        ping_interval_s: 100,
+        no_reply_fraction: 0.0,
+        multipath_fraction: 0.0,
+        ..SurveySpec::example()
+    });
+    let (deck, gps) = synth::to_recordings(&plan);
+    for (name, want) in [
+        ("syn01-sio.txt", synth::to_sio(&plan)),
+        ("syn01-whoi.txt", synth::to_whoi(&plan)),
+        ("syn01-deckbox.log", deck),
+        ("syn01-gga.nmea", gps),
+        ("syn01-line-sio.txt", synth::to_sio(&line)),
+    ] {
+        let path = root.join(name);
+        if std::env::var_os("LANDER_REGENERATE").is_some_and(|v| v == "1") {
+            std::fs::write(&path, &want).unwrap();
+        }
+        let have = std::fs::read_to_string(&path).unwrap_or_default();
+        assert!(
+            have == want,
+            "assets/locate/{name} is stale: LANDER_REGENERATE=1 cargo test --test locate shipped_surveys_are_current"
+        );
+    }
+}

@@ -329,6 +329,10 @@ pub fn to_whoi(s: &Synthetic) -> String {
     out
 }
 
+/// Seconds between the `$GPGGA` lines of a recording (the survey files take the GPS fix of
+/// the interrogation's second).
+pub const GGA_EVERY_S: u32 = 2;
+
 /// `$GPGGA` of a GPS fix at `t_s`.
 fn gga(t_s: u32, p: LatLon) -> String {
     let nmea = |v: f64, pos: char, neg: char, width: usize| {
@@ -372,7 +376,7 @@ pub fn to_recordings(s: &Synthetic) -> (String, String) {
         deck.push('\n');
     }
     let mut gps = String::new();
-    for (t, p) in &s.gps {
+    for (t, p) in s.gps.iter().filter(|(t, _)| t % GGA_EVERY_S == 0) {
         gps.push_str(&gga(*t, *p));
         gps.push('\n');
     }
@@ -383,7 +387,12 @@ pub fn to_recordings(s: &Synthetic) -> (String, String) {
 /// records a feed that carries both.
 pub fn to_recording(s: &Synthetic) -> String {
     let mut lines: Vec<(f64, String)> = s.pings.iter().map(rng_line).collect();
-    lines.extend(s.gps.iter().map(|(t, p)| (f64::from(*t), gga(*t, *p))));
+    lines.extend(
+        s.gps
+            .iter()
+            .filter(|(t, _)| t % GGA_EVERY_S == 0)
+            .map(|(t, p)| (f64::from(*t), gga(*t, *p))),
+    );
     lines.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut out = String::new();
     for (_, l) in lines {
