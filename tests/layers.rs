@@ -48,9 +48,10 @@ const LAYERS: &[(&str, &[&str])] = &[
             "live::track",
             "live::session",
             "live::synth",
+            "locate",
         ],
     ),
-    ("ship data", &["ctd", "live::sentence"]),
+    ("ship data", &["ctd", "live::sentence", "locate::survey"]),
     ("physics", &["physics"]),
     (
         "data",
