@@ -4,7 +4,11 @@
 //! one 120×40 frame rendered; target < 2 ms. `keystroke_map_120x40`: the same with the design
 //! map shown (its sweep redone at the panel's resolution). `keystroke_seawater_*`: on the
 //! sea-water mission (TEOS-10 column, current, uncertainties), where a keystroke also plans the
-//! whole dive and runs the per-keystroke Monte Carlo, with the charts or the whole-dive view. `startup_to_first_frame`: load the embedded
+//! whole dive and runs the per-keystroke Monte Carlo, with the charts or the whole-dive view;
+//! these keystrokes go back and forth between two designs, so after the first two they are
+//! served from the planner's per-design caches (`tui::app::cache`) and cost the frame.
+//! `keystroke_seawater_new_design_120x40`: a new design at almost every keystroke (a walk of
+//! fine steps), everything computed afresh. `startup_to_first_frame`: load the embedded
 //! mission, its dive log and its shipped Pareto set, draw the first 80×24 frame; target
 //! < 100 ms. `recompute_pareto_set_for_new_depth`: the `r` key after a depth change (a full
 //! NSGA-II run with the mission's settings).
@@ -85,6 +89,27 @@ fn bench(c: &mut Criterion) {
                 .expect("draw");
         });
     });
+    // A design never seen before at every keystroke: 200 fine steps (0.1 kg) up, then 200
+    // down, so all but the first 16 steps after each turn miss the planner's per-design
+    // caches (they keep 16 designs): the cost of computing everything afresh.
+    let mut walk_app = build_app(&seawater).expect("sea-water mission");
+    walk_app.field = Field::Ballast;
+    let mut walked = 0usize;
+    c.bench_function("keystroke_seawater_new_design_120x40", |b| {
+        b.iter(|| {
+            let step = if (walked / 200).is_multiple_of(2) {
+                1
+            } else {
+                -1
+            };
+            walked += 1;
+            walk_app.update(Action::Adjust(step, Step::Fine));
+            terminal
+                .draw(|f| view::render(f, black_box(&walk_app)))
+                .expect("draw");
+        });
+    });
+
     dive_app.update(Action::CycleView);
     dive_app.update(Action::CycleView);
     c.bench_function("keystroke_seawater_dive_view_120x40", |b| {

@@ -162,11 +162,27 @@ pub fn beside(
     sample_interval_s: f64,
 ) -> Option<Beside> {
     let c = miss.calibrated.as_ref()?;
+    let (assessment, descent) = predict(&c.model, design, depth_m, sample_interval_s);
     Some(Beside {
         label: miss.calibrated_label()?,
-        assessment: physics::assess(&c.model, design, depth_m),
-        descent: physics::simulate(&c.model, design, depth_m, sample_interval_s),
+        assessment,
+        descent,
     })
+}
+
+/// The calibrated model's (`model`, a [`CalibratedFigure::model`]) checks and descent for
+/// `design` at `depth_m`, sampled every `sample_interval_s` s: what [`beside`] shows, without
+/// its heading, so a front end can keep it per design (it depends on nothing else).
+pub fn predict(
+    model: &physics::Model,
+    design: &Design,
+    depth_m: f64,
+    sample_interval_s: f64,
+) -> (Assessment, Descent) {
+    (
+        physics::assess(model, design, depth_m),
+        physics::simulate(model, design, depth_m, sample_interval_s),
+    )
 }
 
 /// Calibrated missions shipped with lander in `missions/`: the model fingerprint of the

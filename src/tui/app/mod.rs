@@ -4,7 +4,7 @@
 //!   message, the terminal's size as the view measured it ([`Screen`]), and the figures shown
 //!   ([`Derived`], the design map), as plain types.
 //! - [`derive`]: what follows from the design — [`App::recompute`], the one place every figure
-//!   shown is computed.
+//!   shown is computed; [`cache`]: what it keeps per design between keystrokes.
 //! - [`update`]: what a key does — [`Action`] and [`App::update`], the model switch, typed
 //!   values, the Pareto pick.
 //! - [`write`]: what is written — saving into the mission file and the pre-dive sheet;
@@ -14,6 +14,7 @@
 //! the state; the terminal's size reaches the state as input ([`App::set_screen`], measured by
 //! `view::screen`), so nothing here imports the view.
 
+pub mod cache;
 pub mod deck;
 pub mod derive;
 pub mod recovery;
@@ -21,7 +22,8 @@ pub mod state;
 pub mod update;
 pub mod write;
 
-pub use derive::{KEYSTROKE_SAMPLES, MONTE_CARLO_SEED, SERIES_POINTS};
+pub use cache::PerDesign;
+pub use derive::{Caches, Figures, KEYSTROKE_SAMPLES, MONTE_CARLO_SEED, SERIES_POINTS};
 pub use state::{
     App, BodyView, ChartMode, Coefficients, Derived, DesignMap, Field, MapQuantity, Message, Mode,
     ModelChoice, Options, Pane, ParetoSet, Screen, Series, Step, trim_number,

@@ -418,6 +418,8 @@ pub struct App {
     pub derived: Derived,
     /// The cruise's stations (`--stations`), each with the design planned for it.
     pub stations: Vec<StationEntry>,
+    /// What [`App::recompute`] keeps between keystrokes, keyed by what it depends on.
+    pub caches: super::derive::Caches,
 }
 
 /// Formats `v` with at least `min` and at most `max` decimals, dropping trailing zeros beyond
@@ -454,8 +456,9 @@ impl App {
             Err(e) => (Vec::new(), Some(e)),
         };
         let saved = (mission.design, mission.site.depth_m);
+        let mut caches = super::derive::Caches::default();
         let derived = Self::derive(
-            &mission,
+            (&mission, &mut caches),
             &logs,
             None,
             saved,
@@ -495,6 +498,7 @@ impl App {
             save_failing_armed: false,
             derived,
             stations: Vec::new(),
+            caches,
         }
     }
 

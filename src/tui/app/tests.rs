@@ -146,3 +146,50 @@ fn stale_when_depth_differs_from_the_set() {
     a.update(Action::Adjust(1, Step::Normal));
     assert!(a.derived.pareto_stale);
 }
+
+/// The planner on the shipped sea-water mission: TEOS-10 water, uncertainties, a dive log the
+/// model misses (so the calibrated column is shown).
+fn seawater_app() -> App {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("missions/western-pacific-2021-seawater.toml");
+    let (m, s) = load::mission(Some(&path)).expect("the sea-water mission loads");
+    let logs = load::dive_logs(&m, &s).map_err(|e| e.to_string());
+    App::new(m, s, logs, Options::default())
+}
+
+/// What `app` shows when nothing is kept from before.
+fn derived_afresh(app: &App) -> Derived {
+    let mut fresh = app.clone();
+    fresh.caches = Caches::default();
+    fresh.recompute();
+    fresh.derived
+}
+
+#[test]
+fn a_design_shown_again_comes_from_the_cache_and_equals_a_fresh_computation() {
+    let mut a = seawater_app();
+    assert!(
+        a.derived.calibrated.is_some(),
+        "the calibrated column is shown"
+    );
+    assert!(matches!(a.derived.monte_carlo, Some(Ok(_))));
+    a.field = Field::Ballast;
+    let first = a.derived.clone();
+    a.update(Action::Adjust(1, Step::Normal));
+    let heavier = a.derived.clone();
+    assert_ne!(
+        heavier.descent, first.descent,
+        "another design, another descent"
+    );
+    assert_eq!(heavier, derived_afresh(&a));
+    a.update(Action::Adjust(-1, Step::Normal));
+    assert_eq!(a.derived, first, "back to the first design");
+    assert_eq!(a.derived, derived_afresh(&a));
+    assert_eq!(a.caches.figures.len(), 2, "two designs seen, two kept");
+    assert_eq!(a.caches.calibrated.len(), 2);
+    // Switching the model empties the model's figures: what is shown is the other model's.
+    a.update(Action::ToggleModel);
+    assert_eq!(a.caches.figures.len(), 1);
+    assert_ne!(a.derived.descent, first.descent);
+    assert_eq!(a.derived, derived_afresh(&a));
+}
