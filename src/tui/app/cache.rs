@@ -125,7 +125,7 @@ mod tests {
         let m = embedded();
         let made = Cell::new(0);
         let mut cache: PerDesign<(), f64> = PerDesign::new(4);
-        let mut ask = |cache: &mut PerDesign<(), f64>, ballast_kg: f64| {
+        let ask = |cache: &mut PerDesign<(), f64>, ballast_kg: f64| {
             let design = Design {
                 ballast_kg,
                 ..m.design
