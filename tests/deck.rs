@@ -132,6 +132,12 @@ fn migrate_keeps_comments_and_every_figure() {
             if k == "mission_file" || needs_the_log(k) {
                 continue;
             }
+            if (k == "verdict" || k == "verdict_line") && a["verdict"] == "ready" {
+                // The migrated file's depth ratings are placeholders (the site depth, to be
+                // replaced from the data sheets): a design that was ready waits for its deck.
+                assert_eq!(b["verdict"], "deck_not_ready", "{name}: migrated verdict");
+                continue;
+            }
             match (v.as_f64(), b[k].as_f64()) {
                 (Some(x), Some(y)) => assert!(
                     (x - y).abs() <= 1e-9 * x.abs().max(1.0),

@@ -348,6 +348,7 @@ fn help_lists_the_commands_as_a_dive_goes() {
             "ctd",
             "live",
             "import-track",
+            "locate",
             "compare",
             "calibrate",
             "fit-drag",
