@@ -31,16 +31,12 @@ const FILE_LIMIT: usize = 800;
 const LONG_FUNCTIONS: &[&str] = &[
     "calibrate/fit/judge.rs::judge",
     "calibrate/fit/mod.rs::calibrate_dives",
-    "cli/cruise.rs::run",
     "cli/live.rs::run",
-    "cli/output.rs::text",
+    "cli/live.rs::summary_text",
     "ctd/profile.rs::process",
-    "deck/cruise.rs::plan_cruise_with_dives",
-    "deck/cruise.rs::plan_station",
     "deck/inventory.rs::space",
-    "deck/render.rs::html",
     "deck/schema2.rs::expand_doc",
-    "live/track.rs::judge",
+    "live/track/judge.rs::judge",
     "optimize/front.rs::of",
     "optimize/nsga2/mod.rs::run",
     "optimize/nsga2/sort.rs::select_front",
@@ -48,30 +44,23 @@ const LONG_FUNCTIONS: &[&str] = &[
     "optimize/pareto_file.rs::parse",
     "report/html.rs::html",
     "report/markdown.rs::markdown",
-    "tui/app/derive.rs::derive",
     "tui/app/update.rs::update",
     "tui/live/view.rs::side",
     "tui/live/view.rs::depth_chart",
     "tui/view/mod.rs::render_prompt",
 ];
 /// Functions over [`FUNCTION_LIMIT`] today, to be split first.
-const OVERLONG_FUNCTIONS: &[&str] = &[
-    "cli/output.rs::text",
-    "deck/cruise.rs::plan_cruise_with_dives",
-    "deck/cruise.rs::plan_station",
-];
+const OVERLONG_FUNCTIONS: &[&str] = &[];
 /// Files over [`FILE_TARGET`] non-test lines today, to be split.
 const LONG_FILES: &[&str] = &[
-    "cli/output.rs",
-    "deck/cruise.rs",
-    "deck/render.rs",
+    "cli/live.rs",
     "live/estimate/mod.rs",
     "live/sentence/mod.rs",
     "live/source.rs",
     "tui/app/state.rs",
 ];
 /// Files over [`FILE_LIMIT`] non-test lines today, to be split first.
-const OVERLONG_FILES: &[&str] = &["cli/output.rs", "deck/cruise.rs"];
+const OVERLONG_FILES: &[&str] = &[];
 
 /// One function: where it is and how many lines it holds.
 #[derive(Debug)]
