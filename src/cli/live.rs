@@ -215,30 +215,33 @@ fn header(s: &Session, what: &str) -> Vec<String> {
 /// in the raw log first, so every follower of the recording sees them.
 type Opened = (
     Option<crate::live::record::LineFile>,
-    Option<(crate::live::record::LineFile, std::sync::Arc<std::sync::atomic::AtomicU64>)>,
+    Option<(
+        crate::live::record::LineFile,
+        std::sync::Arc<std::sync::atomic::AtomicU64>,
+    )>,
     Option<crate::live::record::LineFile>,
 );
 
 fn open_recording(a: &LiveArgs, s: &Session, release: Option<f64>) -> Result<Opened, CliError> {
     Ok(match &a.record {
-    Some(dir) => {
-        let mut r =
-            Recording::open(dir, a.append, &header(&s, "live")).map_err(CliError::Usage)?;
-        // What the operator said on the command line goes in the raw log first, so every
-        // follower of the recording sees it.
-        let drop = a.drop_time.as_deref().map(parse_drop_time).transpose();
-        if let Ok(Some(t)) = drop {
-            r.raw.write_line(OperatorEvent::Drop(t).line().as_bytes());
+        Some(dir) => {
+            let mut r =
+                Recording::open(dir, a.append, &header(&s, "live")).map_err(CliError::Usage)?;
+            // What the operator said on the command line goes in the raw log first, so every
+            // follower of the recording sees it.
+            let drop = a.drop_time.as_deref().map(parse_drop_time).transpose();
+            if let Ok(Some(t)) = drop {
+                r.raw.write_line(OperatorEvent::Drop(t).line().as_bytes());
+            }
+            if let Some(t) = release {
+                r.raw
+                    .write_line(OperatorEvent::Release(t).line().as_bytes());
+            }
+            let events = r.raw.try_clone().map_err(CliError::Usage)?;
+            (Some(r.raw), Some((r.log, r.errors)), Some(events))
         }
-        if let Some(t) = release {
-            r.raw
-                .write_line(OperatorEvent::Release(t).line().as_bytes());
-        }
-        let events = r.raw.try_clone().map_err(CliError::Usage)?;
-        (Some(r.raw), Some((r.log, r.errors)), Some(events))
-    }
-    None => (None, None, None),
-})
+        None => (None, None, None),
+    })
 }
 
 /// Runs `lander live`.

@@ -1,7 +1,7 @@
 //! Figures kept per design, so that a keystroke back to a design seen a moment ago (the arrow
 //! pressed one way, then the other) or a key that changes no design computes nothing again.
 //!
-//! Everything the planner shows follows from the mission (see [`super::derive`]); a cache
+//! Everything the planner shows follows from the mission (the `derive` module computes it); a cache
 //! here is keyed by all that its value depends on — the model (the whole mission but its
 //! design and site depth), the design, the depth and an extra key for anything else the
 //! computation takes — so what is shown is the same as without it, only sooner.
@@ -20,7 +20,7 @@ pub const DESIGNS: usize = 16;
 /// recently used design is dropped.
 ///
 /// Reuse: give a new per-design figure its own `PerDesign` beside the others in
-/// [`super::derive::Caches`] and ask it with
+/// `Caches` (in the `figures` module) and ask it with
 /// `cache.get_or_insert_with(&model_mission, &design, depth_m, extra, || compute())`.
 #[derive(Debug, Clone)]
 pub struct PerDesign<K, V> {

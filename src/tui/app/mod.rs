@@ -4,7 +4,8 @@
 //!   message, the terminal's size as the view measured it ([`Screen`]), and the figures shown
 //!   ([`Derived`], the design map), as plain types.
 //! - [`derive`]: what follows from the design — [`App::recompute`], the one place every figure
-//!   shown is computed; [`cache`]: what it keeps per design between keystrokes.
+//!   shown is computed; [`figures`]: one design's figures and the caches of them kept
+//!   between keystrokes, on [`cache`]'s per-design store.
 //! - [`update`]: what a key does — [`Action`] and [`App::update`], the model switch, typed
 //!   values, the Pareto pick.
 //! - [`write`]: what is written — saving into the mission file and the pre-dive sheet;
@@ -17,13 +18,14 @@
 pub mod cache;
 pub mod deck;
 pub mod derive;
+pub mod figures;
 pub mod recovery;
 pub mod state;
 pub mod update;
 pub mod write;
 
 pub use cache::PerDesign;
-pub use derive::{Caches, Figures, KEYSTROKE_SAMPLES, MONTE_CARLO_SEED, SERIES_POINTS};
+pub use figures::{Caches, Figures, KEYSTROKE_SAMPLES, MONTE_CARLO_SEED, SERIES_POINTS};
 pub use state::{
     App, BodyView, ChartMode, Coefficients, Derived, DesignMap, Field, MapQuantity, Message, Mode,
     ModelChoice, Options, Pane, ParetoSet, Screen, Series, Step, trim_number,

@@ -322,8 +322,7 @@ pub struct ParetoSet {
     pub model: ModelChoice,
 }
 
-/// Chart points: (t min, value).
-pub type Series = Vec<(f64, f64)>;
+pub use super::figures::Series;
 
 /// The terminal's size as the view measures it (`view::screen`): the state takes it as input
 /// and never asks the view, so data flows one way.
@@ -409,7 +408,7 @@ pub struct App {
     /// The cruise's stations (`--stations`), each with the design planned for it.
     pub stations: Vec<StationEntry>,
     /// What [`App::recompute`] keeps between keystrokes, keyed by what it depends on.
-    pub caches: super::derive::Caches,
+    pub caches: super::figures::Caches,
 }
 
 /// Formats `v` with at least `min` and at most `max` decimals, dropping trailing zeros beyond
@@ -446,7 +445,7 @@ impl App {
             Err(e) => (Vec::new(), Some(e)),
         };
         let saved = (mission.design, mission.site.depth_m);
-        let mut caches = super::derive::Caches::default();
+        let mut caches = super::figures::Caches::default();
         let derived = Self::derive(
             (&mission, &mut caches),
             &logs,

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::derive::MONTE_CARLO_SEED;
+use super::figures::MONTE_CARLO_SEED;
 use super::state::{App, Mode};
 use crate::fsutil::write_atomic;
 use crate::mission::load::Source;
