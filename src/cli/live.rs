@@ -226,7 +226,7 @@ fn open_recording(a: &LiveArgs, s: &Session, release: Option<f64>) -> Result<Ope
     Ok(match &a.record {
         Some(dir) => {
             let mut r =
-                Recording::open(dir, a.append, &header(&s, "live")).map_err(CliError::Usage)?;
+                Recording::open(dir, a.append, &header(s, "live")).map_err(CliError::Usage)?;
             // What the operator said on the command line goes in the raw log first, so every
             // follower of the recording sees it.
             let drop = a.drop_time.as_deref().map(parse_drop_time).transpose();

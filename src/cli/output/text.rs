@@ -215,7 +215,7 @@ fn row_lines(rows: &[(&str, String)]) -> Vec<String> {
             out.push(format!("{label:<26}{value}"));
             continue;
         }
-        for (i, l) in wrap(&value, "", TEXT_WIDTH - 26).into_iter().enumerate() {
+        for (i, l) in wrap(value, "", TEXT_WIDTH - 26).into_iter().enumerate() {
             out.push(format!(
                 "{:<26}{}",
                 if i == 0 { label } else { "" },
