@@ -1,10 +1,14 @@
 //! Sources: a thread per feed that reads lines, records each one in the raw log first, and
 //! sends it over a bounded channel, so the UI loop never waits on a socket or a device.
 //!
-//! Live feeds (UDP, TCP, serial) never block on the channel: when the consumer falls behind
-//! (a UDP flood) the line is still recorded, then dropped and counted, and memory stays bounded
-//! by the channel's capacity and [`MAX_READ_LINE`]. Files (follow, replay) wait for room
-//! instead, so a replay at any speed loses nothing. Opening a source (binding a port, opening a
+//! Sockets and serial ports (UDP, TCP, serial) never block on the channel: when the consumer
+//! falls behind (a UDP flood) the line is still recorded, then dropped and counted, and memory
+//! stays bounded by the channel's capacity and [`MAX_READ_LINE`]. Files (follow, replay) wait
+//! for room instead and never drop a line: a follower started on a recording that already holds
+//! the dive reads all of it, then waits for more, and shows what the recorder showed, fix for
+//! fix. A followed file is followed by name, as `tail -F` does: truncated, it is read again from
+//! its start; replaced (a log rotation renames it and a new file takes the name), the rest of the
+//! old file is read and the follower goes on with the new one. Opening a source (binding a port, opening a
 //! device or a file) happens before the thread starts, so such errors reach the caller, who
 //! exits with status 2.
 
@@ -59,6 +63,15 @@ impl SourceSpec {
     /// Whether the source is live (its silence means the lander is unheard).
     pub fn is_live(&self) -> bool {
         !matches!(self, SourceSpec::Replay { .. })
+    }
+
+    /// Whether the source drops (and counts) lines when the consumer is behind: sockets and
+    /// serial ports, whose sender cannot be made to wait; never a file.
+    pub fn may_drop(&self) -> bool {
+        matches!(
+            self,
+            SourceSpec::Udp(_) | SourceSpec::Tcp(_) | SourceSpec::Serial { .. }
+        )
     }
 
     /// The source in words.
@@ -127,7 +140,8 @@ struct Sender {
     tx: SyncSender<Event>,
     raw: Option<LineFile>,
     dropped: Arc<AtomicU64>,
-    live: bool,
+    /// Drops a line when the channel is full (sockets, serial ports) instead of waiting.
+    may_drop: bool,
     stop: Arc<AtomicBool>,
 }
 
@@ -141,7 +155,7 @@ impl Sender {
     }
 
     fn send(&mut self, event: Event) -> bool {
-        if self.live {
+        if self.may_drop {
             match self.tx.try_send(event) {
                 Ok(()) => true,
                 Err(TrySendError::Full(_)) => {
@@ -228,7 +242,7 @@ pub fn start_all(specs: &[SourceSpec], raw: Option<LineFile>) -> Result<Feed, St
             tx: tx.clone(),
             raw: mine,
             dropped: dropped.clone(),
-            live: spec.is_live(),
+            may_drop: spec.may_drop(),
             stop: stop.clone(),
         };
         handles.push(spawn(spec, sender)?);
@@ -415,26 +429,62 @@ fn read_stream<R: Read, S: std::borrow::BorrowMut<Sender>>(
     }
 }
 
+/// The identity of a file (device and inode where there are such), to notice that a followed
+/// name now holds another file.
+fn identity(meta: &std::fs::Metadata) -> (u64, u64) {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        (meta.dev(), meta.ino())
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = meta;
+        (0, 0)
+    }
+}
+
+/// Follows `path` by name (module docs): waits at its end, reads it again from the start when
+/// truncated, and goes on with the new file when the name is given to another one.
 fn follow(mut file: std::fs::File, path: &std::path::Path, mut s: Sender) {
-    use std::io::Seek;
     let mut split = LineSplitter::default();
     let mut buf = [0u8; 8192];
     let mut pos: u64 = 0;
+    let mut mine = file.metadata().ok().map(|m| identity(&m));
     while !s.stopped() {
         match file.read(&mut buf) {
             Ok(0) => {
-                // Truncated or replaced by the writer: start again from its beginning.
-                if let Ok(meta) = std::fs::metadata(path)
-                    && meta.len() < pos
+                let now = std::fs::metadata(path).ok();
+                let replaced = now
+                    .as_ref()
+                    .is_some_and(|m| mine.is_some_and(|id| identity(m) != id));
+                let truncated = now.as_ref().is_some_and(|m| m.len() < pos);
+                if (replaced || truncated)
                     && let Ok(f) = std::fs::File::open(path)
                 {
+                    if replaced {
+                        // What the writer added to the old file before the new one took its
+                        // name, then its unfinished last line, which is now complete.
+                        while let Ok(n @ 1..) = file.read(&mut buf) {
+                            if !split.push(&buf[..n], |l| s.line(l)) {
+                                return;
+                            }
+                        }
+                        if !split.finish(|l| s.line(l)) {
+                            return;
+                        }
+                    } else {
+                        split = LineSplitter::default();
+                    }
                     file = f;
                     pos = 0;
-                    let _ = file.seek(std::io::SeekFrom::Start(0));
-                    let _ = s.send(Event::Status(format!(
-                        "{}: truncated; reading from the start",
-                        path.display()
-                    )));
+                    mine = file.metadata().ok().map(|m| identity(&m));
+                    let what = if replaced {
+                        "replaced (rotated); reading the new file"
+                    } else {
+                        "truncated; reading from the start"
+                    };
+                    let _ = s.send(Event::Status(format!("{}: {what}", path.display())));
                     continue;
                 }
                 std::thread::sleep(Duration::from_millis(POLL_MS));
