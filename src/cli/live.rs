@@ -13,7 +13,7 @@ use super::args::DesignArgs;
 use super::{CliError, EXIT_OK};
 use crate::live::estimate::State;
 use crate::live::nmea_udp::NmeaUdp;
-use crate::live::record::Recording;
+use crate::live::record::{DiveLog, Recording};
 use crate::live::sentence::OperatorEvent;
 use crate::live::session::{self, Report, Session, format_utc, parse_drop_time};
 use crate::live::source::{self, Event, LineSplitter, SourceSpec};
@@ -29,6 +29,12 @@ pub enum LiveFormat {
     /// One readable line per fix.
     Text,
 }
+
+/// Slowest `--speed` but 0: a hundredth of real time (a 4-hour dive in 17 days; slower never
+/// moves on a watch's time scale).
+pub const MIN_SPEED: f64 = 0.01;
+/// Fastest `--speed`: a 4-hour dive in 0.14 s, faster than any display (0 is "at once").
+pub const MAX_SPEED: f64 = 100_000.0;
 
 /// Where the feed comes from: one source, or a deck box on `--serial` with the ship's GGA on
 /// `--udp` or `--tcp`.
@@ -55,7 +61,7 @@ pub struct SourceArgs {
     /// files (a deck box's log and the ship's GPS log) are merged by time.
     #[arg(long, value_name = "FILE", num_args = 1..)]
     pub replay: Vec<PathBuf>,
-    /// Speed of --replay: 1 real time, 0 as fast as possible (0-100000).
+    /// Speed of --replay: 1 real time, 0 as fast as possible (0, or 0.01-100000).
     #[arg(
         long,
         value_name = "X",
@@ -68,9 +74,10 @@ pub struct SourceArgs {
 impl SourceArgs {
     /// The sources, checked.
     pub fn spec(&self) -> Result<Vec<SourceSpec>, CliError> {
-        if !(self.speed.is_finite() && (0.0..=100_000.0).contains(&self.speed)) {
+        if !(self.speed == 0.0 || (MIN_SPEED..=MAX_SPEED).contains(&self.speed)) {
             return Err(CliError::Usage(format!(
-                "--speed {}: must be a number from 0 (as fast as possible) to 100000",
+                "--speed {}: must be 0 (as fast as possible) or from {MIN_SPEED} to {MAX_SPEED} \
+                 times real time",
                 self.speed
             )));
         }
@@ -201,10 +208,11 @@ fn header(s: &Session, what: &str) -> Vec<String> {
         format!("lander {what}: accepted USBL fixes of one descent"),
         s.dive_line(),
         format!(
-            "drop (UTC): {}",
+            "{}{}",
+            crate::live::record::DROP_HEADER.trim_start_matches("# "),
             s.track()
                 .drop_utc_s()
-                .map_or("not yet known".into(), format_utc)
+                .map_or(crate::live::record::DROP_UNKNOWN.into(), format_utc)
         ),
         "depths above the surface are written as 0".into(),
     ]
@@ -215,10 +223,7 @@ fn header(s: &Session, what: &str) -> Vec<String> {
 /// in the raw log first, so every follower of the recording sees them.
 type Opened = (
     Option<crate::live::record::LineFile>,
-    Option<(
-        crate::live::record::LineFile,
-        std::sync::Arc<std::sync::atomic::AtomicU64>,
-    )>,
+    Option<crate::live::record::DiveLog>,
     Option<crate::live::record::LineFile>,
 );
 
@@ -226,7 +231,7 @@ fn open_recording(a: &LiveArgs, s: &Session, release: Option<f64>) -> Result<Ope
     Ok(match &a.record {
         Some(dir) => {
             let mut r =
-                Recording::open(dir, a.append, &header(&s, "live")).map_err(CliError::Usage)?;
+                Recording::open(dir, a.append, &header(s, "live")).map_err(CliError::Usage)?;
             // What the operator said on the command line goes in the raw log first, so every
             // follower of the recording sees it.
             let drop = a.drop_time.as_deref().map(parse_drop_time).transpose();
@@ -238,7 +243,7 @@ fn open_recording(a: &LiveArgs, s: &Session, release: Option<f64>) -> Result<Ope
                     .write_line(OperatorEvent::Release(t).line().as_bytes());
             }
             let events = r.raw.try_clone().map_err(CliError::Usage)?;
-            (Some(r.raw), Some((r.log, r.errors)), Some(events))
+            (Some(r.raw), Some(DiveLog::new(r.log)), Some(events))
         }
         None => (None, None, None),
     })
@@ -335,17 +340,27 @@ pub fn run(a: &LiveArgs) -> Result<ExitCode, CliError> {
                 if let Some(n) = nmea.as_mut() {
                     n.report(&s, &report);
                 }
-                if let (Some(f), Some((log, _))) = (report.fix.as_ref(), log.as_mut())
-                    && f.accepted()
-                    && s.beacon() == Some(report.beacon.as_str())
-                    && matches!(report.state, State::Descending | State::Stalled)
-                    && let Some(t) = f.t_s
-                {
-                    log.write_line(format!("{t:.2},{:.2}", f.depth_m.max(0.0)).as_bytes());
+                if let Some(log) = log.as_mut() {
+                    log.drop_known(s.track().drop_utc_s().map(format_utc).as_deref());
+                    if let Some(f) = report.fix.as_ref()
+                        && f.accepted()
+                        && s.beacon() == Some(report.beacon.as_str())
+                        && matches!(report.state, State::Descending | State::Stalled)
+                        && let Some(t) = f.t_s
+                    {
+                        log.fix(t, f.depth_m);
+                    }
                 }
                 if report.fix.as_ref().is_some_and(|f| f.accepted()) {
                     last_accepted = Instant::now();
                     silence_reported = false;
+                }
+                // With --beacon the text is the lander's alone; JSON says each role.
+                if a.beacon.is_some()
+                    && format == LiveFormat::Text
+                    && report.role != session::Role::Lander
+                {
+                    continue;
                 }
                 let line = match format {
                     LiveFormat::Json => serde_json::to_string(&s.record(&report))
@@ -360,9 +375,7 @@ pub fn run(a: &LiveArgs) -> Result<ExitCode, CliError> {
             Event::End => break,
         }
     }
-    let errors = log
-        .as_ref()
-        .map_or(0, |(_, e)| e.load(std::sync::atomic::Ordering::Relaxed));
+    let errors = log.as_ref().map_or(0, DiveLog::errors);
     let summary = s.summary();
     let text = match format {
         LiveFormat::Json => {
@@ -422,23 +435,20 @@ pub fn text_line(s: &Session, r: &Report) -> String {
     line.push_str(&format!("  {}", r.state.word()));
     let e = &r.estimate;
     if let Some(eta) = e.eta_s {
-        let clock = s.utc_of(eta).map(|u| format_utc(u)[..8].to_string());
         let now = fix.and_then(|f| f.t_s).unwrap_or(0.0);
-        match (r.state, clock) {
-            (State::Landed | State::Releasing | State::Ascending | State::Surfaced, Some(c)) => {
-                line.push_str(&format!("  landed {c} ({})", since_drop(eta)));
-            }
-            (_, Some(c)) => line.push_str(&format!("  ETA {c} in {}", hms(eta - now))),
-            (State::Landed | State::Releasing | State::Ascending | State::Surfaced, None) => {
-                line.push_str(&format!("  landed {}", since_drop(eta)));
-            }
-            (_, None) => line.push_str(&format!("  ETA {} in {}", since_drop(eta), hms(eta - now))),
+        let down = matches!(
+            r.state,
+            State::Landed | State::Releasing | State::Ascending | State::Surfaced
+        );
+        let at = when(s, eta);
+        if down {
+            line.push_str(&format!("  landed {at}"));
+        } else if eta >= now {
+            line.push_str(&format!("  ETA {at} in {}", hms(eta - now)));
+        } else {
+            line.push_str(&format!("  ETA {at} overdue by {}", hms(now - eta)));
         }
-        if let (Some(p5), Some(p95)) = (e.eta_p5_s, e.eta_p95_s)
-            && p95 > p5
-        {
-            line.push_str(&format!(" (p5-p95 T+{}-{})", hms(p5), hms(p95)));
-        }
+        line.push_str(&band(s, e.eta_p5_s, e.eta_p95_s));
     }
     if let (Some(d), Some(sd)) = (e.drag_scale, e.drag_scale_sd) {
         let mark = if e.fitted { "" } else { " (mission)" };
@@ -457,21 +467,14 @@ pub fn text_line(s: &Session, r: &Report) -> String {
         line.push_str(&format!("  release sent T+{}", hms(cmd)));
     }
     if let Some(up) = e.eta_surface_s {
-        let clock = s.utc_of(up).map_or_else(
-            || format!("T+{}", hms(up)),
-            |u| format_utc(u)[..8].to_string(),
-        );
+        let clock = when(s, up);
         let word = if r.state == State::Surfaced {
             "surfaced"
         } else {
             "surfaces"
         };
         line.push_str(&format!("  {word} {clock}"));
-        if let (Some(p5), Some(p95)) = (e.eta_surface_p5_s, e.eta_surface_p95_s)
-            && p95 > p5
-        {
-            line.push_str(&format!(" (p5-p95 T+{}-{})", hms(p5), hms(p95)));
-        }
+        line.push_str(&band(s, e.eta_surface_p5_s, e.eta_surface_p95_s));
         if let (Some(se), Some(sn)) = (e.surface_east_m, e.surface_north_m) {
             line.push_str(&format!(" at E {se:.0} N {sn:.0}"));
         }
@@ -484,6 +487,22 @@ pub fn text_line(s: &Session, r: &Report) -> String {
         line.push_str(&format!("  {}", alarm.describe()));
     }
     line
+}
+
+/// A time since the drop as the text shows it: UTC `HH:MM:SS` when the feed has UTC times,
+/// else `T+H:MM:SS`.
+fn when(s: &Session, t_s: f64) -> String {
+    s.utc_of(t_s)
+        .map_or_else(|| since_drop(t_s), |u| format_utc(u)[..8].to_string())
+}
+
+/// A p5-p95 band in the same time base as the time it follows ([`when`]); empty when there is
+/// no band.
+fn band(s: &Session, p5: Option<f64>, p95: Option<f64>) -> String {
+    match (p5, p95) {
+        (Some(p5), Some(p95)) if p95 > p5 => format!(" (p5-p95 {}-{})", when(s, p5), when(s, p95)),
+        _ => String::new(),
+    }
 }
 
 /// The NMEA-out line of the summary: what was sent where, and the failures.
@@ -569,8 +588,12 @@ fn summary_text(s: &session::Summary, dropped: u64, errors: u64) -> String {
             .beacons
             .iter()
             .map(|b| {
+                let role = match b.role {
+                    session::Role::Lander => "the lander",
+                    session::Role::Other => "position only",
+                };
                 format!(
-                    "{} {} fixes ({} accepted, {})",
+                    "{} {} fixes ({} accepted, {}, {role})",
                     b.beacon,
                     b.fixes,
                     b.accepted,
@@ -579,6 +602,9 @@ fn summary_text(s: &session::Summary, dropped: u64, errors: u64) -> String {
             })
             .collect();
         out.push_str(&format!("\n  beacons: {}", list.join("; ")));
+        if let Some(why) = &s.lander_why {
+            out.push_str(&format!("\n  lander: {why}"));
+        }
     }
     if !s.alarms.is_empty() {
         out.push_str(&format!("\n  alarms: {}", s.alarms.join(", ")));
@@ -590,6 +616,9 @@ fn summary_text(s: &session::Summary, dropped: u64, errors: u64) -> String {
                 ", {c} (lander calibrate on the accepted fixes)"
             ))
         ));
+    }
+    if let Some(why) = &s.release_refused {
+        out.push_str(&format!("\n  release command not used: {why}"));
     }
     if let Some(why) = &s.calibrate_refused {
         out.push_str(&format!("\n  calibration refused: {why}"));

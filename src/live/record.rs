@@ -4,6 +4,10 @@
 //! unbuffered write, so a crash or a power cut loses at most the line in flight. An existing
 //! recording is never overwritten: a new name is chosen (`live-raw-2.log`, …) unless the caller
 //! asks to append. A failed write (a full disk) is counted, never fatal.
+//!
+//! The dive log's header says the drop time; started before the drop it says
+//! [`DROP_UNKNOWN`], and [`DiveLog::drop_known`] rewrites that line once the drop is known (the
+//! whole file replaced atomically, [`crate::fsutil::write_atomic`], then reopened for appending).
 
 use std::fs::{File, OpenOptions};
 use std::io::Write;
@@ -15,6 +19,10 @@ use std::sync::atomic::{AtomicU64, Ordering};
 pub const RAW_NAME: &str = "live-raw";
 /// Base name of the dive log.
 pub const LOG_NAME: &str = "live-dive";
+/// The header line's start that gives the drop time.
+pub const DROP_HEADER: &str = "# drop (UTC): ";
+/// What it says before the drop is known.
+pub const DROP_UNKNOWN: &str = "not yet known";
 /// Most numbered names tried before giving up.
 const MAX_NAMES: u32 = 10_000;
 
@@ -58,6 +66,83 @@ impl LineFile {
     /// Failed writes so far (shared by the files of one recording).
     pub fn errors(&self) -> u64 {
         self.errors.load(Ordering::Relaxed)
+    }
+
+    /// Replaces the file's first line starting with `prefix` by `line` (the whole file
+    /// rewritten atomically, then reopened for appending); false when no line starts so.
+    fn rewrite_line(&mut self, prefix: &str, line: &str) -> Result<bool, String> {
+        let shown = self.path.display();
+        let text = std::fs::read_to_string(&self.path).map_err(|e| format!("{shown}: {e}"))?;
+        let Some(start) = text
+            .match_indices(prefix)
+            .map(|(i, _)| i)
+            .find(|&i| i == 0 || text.as_bytes()[i - 1] == b'\n')
+        else {
+            return Ok(false);
+        };
+        let end = text[start..].find('\n').map_or(text.len(), |n| start + n);
+        let new = format!("{}{line}{}", &text[..start], &text[end..]);
+        crate::fsutil::write_atomic(&self.path, new.as_bytes())?;
+        self.file = OpenOptions::new()
+            .append(true)
+            .open(&self.path)
+            .map_err(|e| format!("{shown}: cannot reopen: {e}"))?;
+        Ok(true)
+    }
+}
+
+/// The dive log of a recording: accepted fixes appended, and the drop line of its header
+/// rewritten once the drop is known (module docs).
+#[derive(Debug)]
+pub struct DiveLog {
+    file: LineFile,
+    /// Whether the header may still say [`DROP_UNKNOWN`].
+    drop_pending: bool,
+}
+
+impl DiveLog {
+    /// The dive log written through `file`.
+    pub fn new(file: LineFile) -> Self {
+        DiveLog {
+            file,
+            drop_pending: true,
+        }
+    }
+
+    /// Appends an accepted fix (depth above the surface written as 0, which the dive-log
+    /// format requires).
+    pub fn fix(&mut self, t_s: f64, depth_m: f64) {
+        self.file
+            .write_line(format!("{t_s:.2},{:.2}", depth_m.max(0.0)).as_bytes());
+    }
+
+    /// Once the drop is known (`drop_utc`, `HH:MM:SS.ss`), a header that says
+    /// [`DROP_UNKNOWN`] is rewritten with it, once; a failure is counted.
+    pub fn drop_known(&mut self, drop_utc: Option<&str>) {
+        let Some(utc) = drop_utc.filter(|_| self.drop_pending) else {
+            return;
+        };
+        self.drop_pending = false;
+        let unknown = format!("{DROP_HEADER}{DROP_UNKNOWN}");
+        match self
+            .file
+            .rewrite_line(&unknown, &format!("{DROP_HEADER}{utc}"))
+        {
+            Ok(_) => {}
+            Err(_) => {
+                self.file.errors.fetch_add(1, Ordering::Relaxed);
+            }
+        }
+    }
+
+    /// Where it writes.
+    pub fn path(&self) -> &Path {
+        self.file.path()
+    }
+
+    /// Failed writes so far (shared by the files of one recording).
+    pub fn errors(&self) -> u64 {
+        self.file.errors()
     }
 }
 
@@ -177,6 +262,29 @@ mod tests {
             3
         );
         assert_eq!(c.errors(), 0);
+    }
+
+    #[test]
+    fn the_drop_line_is_rewritten_once_known_and_appending_goes_on() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let header = [
+            "lander live".to_string(),
+            format!("drop (UTC): {DROP_UNKNOWN}"),
+        ];
+        let r = Recording::open(dir.path(), false, &header).expect("opens");
+        let mut log = DiveLog::new(r.log);
+        log.fix(0.0, 1.0);
+        log.drop_known(None);
+        log.drop_known(Some("23:20:00.00"));
+        log.fix(10.0, 8.0);
+        // Only once: a later drop time changes nothing.
+        log.drop_known(Some("23:21:00.00"));
+        let text = std::fs::read_to_string(log.path()).expect("reads");
+        assert!(text.contains("\n# drop (UTC): 23:20:00.00\n"), "{text}");
+        assert!(!text.contains(DROP_UNKNOWN), "{text}");
+        let parsed = crate::divelog::parse(&text, "live-dive.csv").expect("a dive log");
+        assert_eq!(parsed.points.len(), 2);
+        assert_eq!(log.errors(), 0);
     }
 
     #[test]

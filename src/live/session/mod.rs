@@ -28,8 +28,12 @@ use super::sentence::{
 use super::track::{FilterBounds, Track, TrackedFix, Verdict, noise_floor_m};
 use crate::mission::{Design, Mission};
 
+mod clock;
 mod output;
+mod roles;
+pub use clock::{AGREE_S, RECENT, TOUCHDOWN_WAIT_S};
 pub use output::{BeaconSummary, FixRecord, Summary};
+pub use roles::{ROLE_DESCENT_M, ROLE_DRAG_RANGE, ROLE_FIXES, ROLE_RMS_SLACK_M, Role};
 
 /// Most beacons tracked; fixes of further beacons are counted, not tracked.
 pub const MAX_BEACONS: usize = 16;
@@ -39,6 +43,8 @@ pub const MAX_BEACONS: usize = 16;
 pub struct Report {
     /// The beacon.
     pub beacon: String,
+    /// Its role ([`roles`]): another beacon's report has no predictions and no alarms.
+    pub role: Role,
     /// The fix on the track (`None` for a fix sentence the system marked not valid).
     pub fix: Option<TrackedFix>,
     /// Why it was rejected: (word, words with numbers); `None` when accepted or waiting.
@@ -134,14 +140,20 @@ pub struct Session {
     /// A dive of no beacon yet, cloned for each new beacon.
     fresh: Dive,
     dives: Vec<Dive>,
-    /// The lander's beacon when named.
+    /// The lander's beacon when named or recognised ([`roles`]).
     lander: Option<String>,
+    /// Why it is the lander.
+    lander_why: Option<String>,
     /// The followed dive.
     selected: Option<usize>,
     /// The last ship position, heading and CSV header, for tracks of beacons heard later.
     ship_memory: Vec<Sentence>,
     /// A release command's UTC time of day, s, waiting for the feed's clock.
     pending_release_tod_s: Option<f64>,
+    /// Why the release command was refused (a mid-water one).
+    release_refused: Option<String>,
+    /// The recent times of day, voting on the feed's clock.
+    clock: clock::FeedClock,
     ranges: RangeSettings,
     counts: Counts,
     mission: Mission,
@@ -175,7 +187,7 @@ impl Session {
             bounds.max_ascent_m_s = bounds.max_ascent_m_s.max(3.0 * a.start_velocity_m_s());
         }
         let settings = Settings::from_mission(mission);
-        Ok(Session {
+        let mut s = Session {
             fresh: Dive {
                 beacon: String::new(),
                 track: Track::new(bounds, drop_time_of_day_s),
@@ -183,16 +195,21 @@ impl Session {
             },
             dives: Vec::new(),
             lander: mission.live.beacon.clone(),
+            lander_why: None,
             selected: None,
             ship_memory: Vec::new(),
             pending_release_tod_s: None,
+            release_refused: None,
+            clock: clock::FeedClock::default(),
             ranges: RangeSettings::from_mission(mission, depth_m),
             counts: Counts::default(),
             mission: mission.clone(),
             design: *design,
             depth_m,
             last_utc_s: None,
-        })
+        };
+        s.named("[live] beacon in the mission");
+        Ok(s)
     }
 
     /// Follows the beacon `id` as the lander (`--beacon`), overriding `[live] beacon`.
@@ -200,6 +217,7 @@ impl Session {
         if id.is_some() {
             self.lander = id;
             self.selected = None;
+            self.named("--beacon");
         }
     }
 
@@ -229,23 +247,6 @@ impl Session {
     pub fn release_now(&mut self) -> Option<OperatorEvent> {
         let tod = self.current().track.last_time_of_day_s()?;
         self.release_at(tod).then_some(OperatorEvent::Release(tod))
-    }
-
-    /// Applies a pending release once the followed track's clock has reached it.
-    fn apply_release(&mut self) {
-        let Some(tod) = self.pending_release_tod_s else {
-            return;
-        };
-        let Some(i) = self.selected else {
-            return;
-        };
-        let d = &mut self.dives[i];
-        if let (Some(t), Some(now)) = (d.track.since_drop_s(tod), d.track.now_s())
-            && now >= t - 1e-6
-        {
-            d.estimator.release(t);
-            self.pending_release_tod_s = None;
-        }
     }
 
     /// The followed dive (or the template before any beacon is heard).
@@ -344,11 +345,18 @@ impl Session {
 
     /// Takes one received line; returns a report when it was a fix or a range reply.
     pub fn line(&mut self, bytes: &[u8]) -> Option<Report> {
+        let r = self.line_unmasked(bytes)?;
+        Some(self.by_role(r))
+    }
+
+    /// [`Session::line`] before the report is cut to its beacon's role.
+    fn line_unmasked(&mut self, bytes: &[u8]) -> Option<Report> {
         self.counts.lines += 1;
         let sentence = match sentence::parse(bytes) {
             Ok(s) => s,
             Err(r) => return self.rejected_sentence(&r),
         };
+        let sentence = self.vote(sentence);
         match sentence {
             Sentence::ShipPosition { .. }
             | Sentence::ShipHeading { .. }
@@ -375,6 +383,35 @@ impl Session {
                 let beacon = f.beacon.clone();
                 self.fix(&beacon, &Sentence::Fix(f), None)
             }
+        }
+    }
+
+    /// Counts a sentence's time of day on the feed's clock; a ship position whose time
+    /// disagrees with the majority loses its time ([`clock`]).
+    fn vote(&mut self, sentence: Sentence) -> Sentence {
+        let tod = match &sentence {
+            Sentence::ShipPosition { time_of_day_s, .. } => *time_of_day_s,
+            Sentence::Fix(Fix {
+                time: FixTime::TimeOfDay(t),
+                ..
+            }) => Some(*t),
+            Sentence::Range(r) => Some(r.time_of_day_s),
+            _ => None,
+        };
+        let Some(tod) = tod else {
+            return sentence;
+        };
+        let agrees = self.clock.agrees(tod);
+        self.clock.heard(tod);
+        match sentence {
+            Sentence::ShipPosition {
+                lat_deg, lon_deg, ..
+            } if !agrees => Sentence::ShipPosition {
+                time_of_day_s: None,
+                lat_deg,
+                lon_deg,
+            },
+            s => s,
         }
     }
 
@@ -407,7 +444,11 @@ impl Session {
                 .rejected_by
                 .entry("too-many-beacons")
                 .or_insert(0) += 1;
-            return None;
+            return Some(self.untracked(
+                beacon,
+                "too-many-beacons",
+                format!("more than {MAX_BEACONS} beacons heard: not tracked"),
+            ));
         };
         let d = &mut self.dives[i];
         let last_depth = d.estimator.kept().last().map(|p| p.depth_m);
@@ -449,6 +490,9 @@ impl Session {
         // The gap before this fix, for the no-fix alarm at its time.
         let previous = d.estimator.last_fix_s();
         d.estimator.update(&fix);
+        if fix.accepted() {
+            self.recognise(i);
+        }
         if Some(i) == self.selected {
             self.apply_release();
         }
@@ -468,6 +512,7 @@ impl Session {
         }
         Some(Report {
             beacon: beacon.to_string(),
+            role: Role::Lander,
             drop_utc_s: d.track.drop_utc_s().filter(|_| fix.utc_s.is_some()),
             fix: Some(fix),
             rejected,
@@ -488,10 +533,14 @@ impl Session {
             self.counts.rejected += 1;
             *self.counts.by_beacon.entry(beacon.clone()).or_insert(0) += 1;
             *self.counts.rejected_by.entry("no-reply").or_insert(0) += 1;
-            let i = self.dive_index(&beacon)?;
+            let Some(i) = self.dive_index(&beacon) else {
+                let why = "no reply to the ping (TIME = --.---)".into();
+                return Some(self.untracked(&beacon, "no-reply", why));
+            };
             let d = &self.dives[i];
             return Some(Report {
                 beacon,
+                role: Role::Lander,
                 fix: None,
                 rejected: Some(("no-reply", "no reply to the ping (TIME = --.---)".into())),
                 before_drop: false,
@@ -505,7 +554,10 @@ impl Session {
         // A reply within a few metres of zero is the release at the transducer (the drop).
         let slant = self.ranges.slant_m(two_way);
         let slant = if slant > -5.0 { slant.max(0.0) } else { slant };
-        let i = self.dive_index(&beacon)?;
+        let Some(i) = self.dive_index(&beacon) else {
+            // Past MAX_BEACONS: `fix` counts and shows it, untracked.
+            return self.fix(&beacon, &Sentence::Blank, Some(slant));
+        };
         let d = &self.dives[i];
         let t = d.track.since_drop_s(r.time_of_day_s);
         let lander = t.map_or((0.0, 0.0), |t| d.estimator.predicted_en(t));
@@ -520,6 +572,7 @@ impl Session {
             *self.counts.rejected_by.entry("short-range").or_insert(0) += 1;
             return Some(Report {
                 beacon,
+                role: Role::Lander,
                 fix: None,
                 rejected: Some((
                     "short-range",
@@ -547,14 +600,39 @@ impl Session {
         self.fix(&beacon, &fix, Some(slant))
     }
 
+    /// The report of a fix of a beacon past [`MAX_BEACONS`]: counted and shown, not tracked.
+    fn untracked(&self, beacon: &str, word: &'static str, message: String) -> Report {
+        Report {
+            beacon: beacon.to_string(),
+            role: Role::Other,
+            fix: None,
+            rejected: Some((word, message)),
+            before_drop: false,
+            slant_range_m: None,
+            state: self.fresh.estimator.state(),
+            estimate: Estimate::default(),
+            alarms: Vec::new(),
+            drop_utc_s: None,
+        }
+    }
+
+    /// A line that is not a fix: a fix sentence the system marked as no fix is counted and
+    /// reported under the followed beacon (its own id is not read from it), anything else is
+    /// counted as skipped.
     fn rejected_sentence(&mut self, r: &Reject) -> Option<Report> {
         if r.is_fix_sentence() {
             self.counts.fixes += 1;
             self.counts.rejected += 1;
             *self.counts.rejected_by.entry(r.word()).or_insert(0) += 1;
+            let shown = match &self.current().beacon {
+                b if b.is_empty() => self.lander.clone().unwrap_or_default(),
+                b => b.clone(),
+            };
+            *self.counts.by_beacon.entry(shown.clone()).or_insert(0) += 1;
             let d = self.current();
             return Some(Report {
-                beacon: d.beacon.clone(),
+                beacon: shown,
+                role: Role::Lander,
                 fix: None,
                 rejected: Some((r.word(), r.to_string())),
                 before_drop: false,

@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use super::{Counts, Report, Session, format_utc};
+use super::{Counts, Report, Role, Session, format_utc};
 use crate::live::estimate::{Alarm, Ellipse, State, Touchdown};
 use crate::live::position::Positions;
 
@@ -53,11 +53,14 @@ impl Session {
         Summary {
             kind: "summary",
             beacon: self.beacon().map(str::to_string),
+            lander: self.lander().map(str::to_string),
+            lander_why: self.lander_why(),
             beacons: self
                 .dives
                 .iter()
                 .map(|d| BeaconSummary {
                     beacon: d.beacon.clone(),
+                    role: self.role(&d.beacon),
                     fixes: self.counts.by_beacon.get(&d.beacon).copied().unwrap_or(0),
                     accepted: d.estimator.kept().len() as u64,
                     state: d.estimator.state(),
@@ -91,6 +94,7 @@ impl Session {
                 .collect(),
             calibrate_drag_scale: calibrate.as_ref().and_then(|r| r.as_ref().ok().copied()),
             calibrate_refused: calibrate.and_then(|r| r.err()),
+            release_refused: self.release_refused.clone(),
             position: Positions::new(
                 self.track().origin(),
                 kept.iter().rev().find_map(|p| p.en),
@@ -136,6 +140,7 @@ impl Session {
         FixRecord {
             kind: "fix",
             beacon: r.beacon.clone(),
+            role: r.role,
             utc: fix.and_then(|f| f.utc_s).map(format_utc),
             t_s: fix.and_then(|f| f.t_s),
             depth_m: fix.map(|f| f.depth_m),
@@ -187,6 +192,8 @@ pub struct FixRecord {
     pub kind: &'static str,
     /// The beacon (transponder) id; `RNG<kHz>` for a deck box's release.
     pub beacon: String,
+    /// `lander` (predictions, checks, alarms) or `other` (a position only).
+    pub role: Role,
     /// UTC time of the fix, `HH:MM:SS.ss`.
     pub utc: Option<String>,
     /// Time since the drop, s.
@@ -268,6 +275,10 @@ pub struct Summary {
     pub kind: &'static str,
     /// The followed beacon.
     pub beacon: Option<String>,
+    /// The lander's beacon.
+    pub lander: Option<String>,
+    /// Why that beacon is the lander (named, or recognised by its descent).
+    pub lander_why: Option<String>,
     /// Every beacon heard.
     pub beacons: Vec<BeaconSummary>,
     /// Final state.
@@ -316,6 +327,8 @@ pub struct Summary {
     pub calibrate_drag_scale: Option<f64>,
     /// Why that calibration was refused.
     pub calibrate_refused: Option<String>,
+    /// Why the release command was not used (one before the touchdown: a mid-water release).
+    pub release_refused: Option<String>,
     /// The drop, the lander's last placed fix, the landing and the surfacing points in degrees.
     #[serde(flatten)]
     pub position: Positions,
@@ -326,6 +339,8 @@ pub struct Summary {
 pub struct BeaconSummary {
     /// The id.
     pub beacon: String,
+    /// Its role.
+    pub role: Role,
     /// Fixes heard.
     pub fixes: u64,
     /// Fixes accepted.

@@ -228,6 +228,9 @@ impl LiveView {
     /// The alarms now: the session's at the last fix, with the wall-clock no-fix alarm of a
     /// live source.
     pub fn alarms(&self) -> Vec<crate::live::estimate::Alarm> {
+        if !self.following_lander() {
+            return Vec::new();
+        }
         let est = self.session.estimator();
         let last = est.last_fix_s();
         let now = match (self.live, last, self.last_fix_age_s) {
@@ -235,6 +238,13 @@ impl LiveView {
             _ => last,
         };
         est.alarms(now)
+    }
+
+    /// Whether the followed beacon is the lander's (another's has no predictions or alarms).
+    pub fn following_lander(&self) -> bool {
+        self.session
+            .beacon()
+            .is_none_or(|b| self.session.role(b) == crate::live::session::Role::Lander)
     }
 
     /// Fixes per minute over the last ten minutes of the feed's own time.
@@ -279,7 +289,7 @@ pub fn run(
     session: Session,
     feed: Feed,
     spec: &[SourceSpec],
-    mut log: Option<(LineFile, std::sync::Arc<std::sync::atomic::AtomicU64>)>,
+    mut log: Option<crate::live::record::DiveLog>,
     mut events: Option<LineFile>,
     color: bool,
     nmea: Option<NmeaUdp>,
@@ -309,10 +319,13 @@ pub fn run(
         while batch < 2000 {
             match feed.rx.try_recv() {
                 Ok(Event::Line(bytes)) => {
-                    if let Some((t, depth)) = app.line(&bytes)
-                        && let Some((log, _)) = log.as_mut()
-                    {
-                        log.write_line(format!("{t:.2},{:.2}", depth.max(0.0)).as_bytes());
+                    let fix = app.line(&bytes);
+                    if let Some(log) = log.as_mut() {
+                        let drop = app.session.track().drop_utc_s();
+                        log.drop_known(drop.map(crate::live::session::format_utc).as_deref());
+                        if let Some((t, depth)) = fix {
+                            log.fix(t, depth);
+                        }
                     }
                     dirty = true;
                 }
@@ -348,9 +361,7 @@ pub fn run(
             Err(mpsc::RecvTimeoutError::Disconnected) => break,
         }
         app.dropped = feed.dropped();
-        app.record_errors = log
-            .as_ref()
-            .map_or(0, |(_, e)| e.load(std::sync::atomic::Ordering::Relaxed));
+        app.record_errors = log.as_ref().map_or(0, crate::live::record::DiveLog::errors);
         if let (Some(ev), Some(events)) = (app.event.take(), events.as_mut()) {
             events.write_line(ev.line().as_bytes());
         }

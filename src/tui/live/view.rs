@@ -139,6 +139,15 @@ fn header(frame: &mut Frame, area: Rect, app: &LiveView) {
     );
 }
 
+/// ` in 0:12:03` before a predicted time, ` overdue 0:00:18` once it has passed.
+fn in_or_overdue(eta_s: f64, now_s: f64) -> String {
+    if eta_s >= now_s {
+        format!(" in {}", hms(eta_s - now_s))
+    } else {
+        format!(" overdue {}", hms(now_s - eta_s))
+    }
+}
+
 fn side(frame: &mut Frame, area: Rect, app: &LiveView) {
     let theme = app.theme;
     let s = &app.session;
@@ -173,7 +182,7 @@ fn side(frame: &mut Frame, area: Rect, app: &LiveView) {
         landing.push(Line::from(vec![
             Span::styled("ETA ", theme.dim()),
             Span::styled(clock(eta), theme.title()),
-            Span::raw(format!(" in {}", hms(eta - now))),
+            Span::raw(in_or_overdue(eta, now)),
         ]));
         if let (Some(p5), Some(p95)) = (e.eta_p5_s, e.eta_p95_s) {
             let short = |t: f64| {
@@ -200,6 +209,13 @@ fn side(frame: &mut Frame, area: Rect, app: &LiveView) {
         }
     }
     surfacing(&mut landing, app, &clock, now);
+    if !app.following_lander() {
+        // Another beacon (a CTD rosette's): its position only, no predictions.
+        landing = vec![Line::styled("position only", theme.warn())];
+        if let Some(l) = s.lander() {
+            landing.push(Line::styled(format!("the lander is {l}"), theme.dim()));
+        }
+    }
     let alarms = app.alarms();
     let mut alarm_lines: Vec<Line> = alarms
         .iter()
@@ -282,7 +298,7 @@ fn surfacing(lines: &mut Vec<Line>, app: &LiveView, clock: &dyn Fn(f64) -> Strin
         lines.push(Line::from(vec![
             Span::styled("up ", theme.dim()),
             Span::styled(clock(eta), theme.title()),
-            Span::raw(format!(" in {}", hms(eta - now))),
+            Span::raw(in_or_overdue(eta, now)),
         ]));
         if let (Some(p5), Some(p95)) = (e.eta_surface_p5_s, e.eta_surface_p95_s) {
             let short = |t: f64| {
