@@ -120,3 +120,242 @@ fn each_text_line_keeps_one_time_base() {
     }
     assert!(checked > 100, "{checked}");
 }
+
+/// The whole-dive feed's lines with `edit` applied, written to a file in `dir`.
+fn edited(dir: &std::path::Path, edit: impl Fn(Vec<String>) -> Vec<String>) -> String {
+    let text = std::fs::read_to_string(WHOLE_DIVE).expect("shipped feed");
+    let lines = edit(text.lines().map(str::to_string).collect());
+    let path = dir.join("edited.nmea");
+    std::fs::write(&path, lines.join("\n") + "\n").expect("writes");
+    path.display().to_string()
+}
+
+#[test]
+fn a_release_time_before_the_drop_is_the_next_day_never_before_the_drop() {
+    let (fixes, summary) = json(&[
+        "live",
+        "--replay",
+        WHOLE_DIVE,
+        "--speed",
+        "0",
+        "--format",
+        "json",
+        "--release-at",
+        "23:10:00",
+    ]);
+    // 10 min before the drop is the next day's 23:10, after the feed's end: never sent.
+    for r in fixes.iter().chain(std::iter::once(&summary)) {
+        assert!(r["release_cmd_t_s"].is_null(), "{r}");
+        if let (Some(up), Some(t)) = (r["eta_surface_s"].as_f64(), r["t_s"].as_f64()) {
+            assert!(up >= 0.0 && t >= 0.0, "{r}");
+        }
+    }
+    // The lift-off is then found from the fixes alone, after the touchdown.
+    let td = summary["touchdown"]["t_s"].as_f64().expect("touchdown");
+    let up = summary["liftoff_t_s"].as_f64().expect("lift-off seen");
+    assert!(up > td, "{up} vs {td}");
+}
+
+#[test]
+fn a_release_command_before_the_touchdown_is_refused_in_words() {
+    let (fixes, summary) = json(&[
+        "live",
+        "--replay",
+        WHOLE_DIVE,
+        "--speed",
+        "0",
+        "--format",
+        "json",
+        "--release-at",
+        "00:30:00",
+    ]);
+    let why = summary["release_refused"].as_str().expect("refused");
+    assert!(
+        why.contains("mid-water") && why.contains("00:30:00"),
+        "{why}"
+    );
+    assert!(fixes.iter().all(|f| f["release_cmd_t_s"].is_null()));
+    let td = summary["touchdown"]["t_s"].as_f64().expect("touchdown");
+    for f in &fixes {
+        if let Some(up) = f["eta_surface_s"].as_f64() {
+            assert!(up > td, "a surfacing before the touchdown: {f}");
+        }
+    }
+    let out = text(&[
+        "live",
+        "--replay",
+        WHOLE_DIVE,
+        "--speed",
+        "0",
+        "--format",
+        "text",
+        "--release-at",
+        "00:30:00",
+    ]);
+    assert!(out.contains("release command not used: "), "{out}");
+}
+
+#[test]
+fn one_ship_sentence_with_a_wrong_clock_moves_nothing() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    // A GPS sentence stamped 10:00:00 in the middle of the 23:40 stretch: 13 h 40 min earlier,
+    // which a feed's clock alone would read as the next day.
+    let feed = edited(dir.path(), |mut lines| {
+        let at = lines
+            .iter()
+            .position(|l| l.starts_with("$GPGGA,234000.00"))
+            .expect("a GGA at 23:40");
+        let body = lines[at][1..lines[at].find('*').expect("a checksum")]
+            .replace("234000.00", "100000.00");
+        lines.insert(at + 1, lander::live::sentence::with_checksum(&body));
+        lines
+    });
+    let run = |f: &str| {
+        json(&[
+            "live",
+            "--replay",
+            f,
+            "--speed",
+            "0",
+            "--format",
+            "json",
+            "--release-at",
+            "01:50:17",
+        ])
+    };
+    let (want, want_summary) = run(WHOLE_DIVE);
+    let (got, got_summary) = run(&feed);
+    assert_eq!(want.len(), got.len());
+    for (i, (a, b)) in want.iter().zip(&got).enumerate() {
+        assert_eq!(a, b, "fix record {i}");
+    }
+    for key in [
+        "release_cmd_t_s",
+        "liftoff_t_s",
+        "eta_surface_s",
+        "touchdown",
+    ] {
+        assert_eq!(want_summary[key], got_summary[key], "{key}");
+    }
+    assert!(want_summary["release_cmd_t_s"].as_f64().is_some());
+}
+
+#[test]
+fn a_replay_speed_that_never_moves_is_refused_with_the_range() {
+    for bad in ["1e-300", "0.001", "-1", "1e6", "NaN"] {
+        let (code, _, err) = common::run(&["live", "--replay", WHOLE_DIVE, "--speed", bad]);
+        assert_eq!(code, 2, "{bad}: {err}");
+        assert!(err.contains("0.01 to 100000"), "{bad}: {err}");
+    }
+}
+
+#[test]
+fn a_passed_eta_is_overdue_not_negative() {
+    let mut overdue = 0;
+    for feed in FEEDS {
+        let out = text(&["live", "--replay", feed, "--speed", "0", "--format", "text"]);
+        for line in out.lines() {
+            assert!(!line.contains(" in -"), "{feed}: {line}");
+            overdue += usize::from(line.contains(" overdue by "));
+        }
+    }
+    assert!(overdue > 0);
+}
+
+#[test]
+fn only_the_lander_gets_predictions_checks_and_alarms() {
+    let (fixes, summary) = json(&[
+        "live", "--replay", WHOLE_DIVE, "--speed", "0", "--format", "json",
+    ]);
+    assert_eq!(summary["lander"], "B01");
+    let why = summary["lander_why"].as_str().expect("why");
+    assert!(why.contains("descend like the mission"), "{why}");
+    let mut others = 0;
+    for f in &fixes {
+        match f["beacon"].as_str() {
+            Some("B01") => assert_eq!(f["role"], "lander", "{f}"),
+            _ => {
+                others += 1;
+                assert_eq!(f["role"], "other", "{f}");
+                for key in [
+                    "eta_s",
+                    "eta_p5_s",
+                    "landing_velocity_m_s",
+                    "subsidence_mm",
+                    "landing_east_m",
+                    "eta_surface_s",
+                    "drag_scale",
+                ] {
+                    assert!(f[key].is_null(), "{key} of another beacon: {f}");
+                }
+                assert_eq!(f["alarms"], serde_json::json!([]), "{f}");
+                // Its position is still shown.
+                if f["accepted"] == true {
+                    assert!(f["depth_m"].is_number() && f["latitude_deg"].is_number());
+                }
+            }
+        }
+    }
+    assert!(others > 100, "{others}");
+    let roles: Vec<_> = summary["beacons"]
+        .as_array()
+        .expect("beacons")
+        .iter()
+        .map(|b| (b["beacon"].clone(), b["role"].clone()))
+        .collect();
+    assert_eq!(
+        roles,
+        [
+            (serde_json::json!("B01"), serde_json::json!("lander")),
+            (serde_json::json!("B07"), serde_json::json!("other"))
+        ]
+    );
+    let out = text(&[
+        "live", "--replay", WHOLE_DIVE, "--speed", "0", "--format", "text", "--beacon", "B01",
+    ]);
+    let fix_lines: Vec<&str> = out
+        .lines()
+        .take_while(|l| !l.starts_with("summary:"))
+        .collect();
+    assert!(fix_lines.len() > 600, "{}", fix_lines.len());
+    assert!(fix_lines.iter().all(|l| l.contains(" B01 ")), "{out}");
+}
+
+#[test]
+fn the_lander_is_the_beacon_that_descends_like_the_mission_not_the_first_heard() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    // The lander's beacon unheard for its first 40 minutes: the rosette's is heard first.
+    let feed = edited(dir.path(), |lines| {
+        lines
+            .into_iter()
+            .filter(|l| {
+                !(l.starts_with("$PSIMSSB,23") && l.contains(",B01,")
+                    || l.starts_with("$PSIMSSB,00") && l.contains(",B01,") && l[9..13] < *"0001")
+            })
+            .collect()
+    });
+    let (fixes, summary) = json(&[
+        "live",
+        "--replay",
+        &feed,
+        "--speed",
+        "0",
+        "--format",
+        "json",
+        "--drop-time",
+        "23:20:00",
+    ]);
+    assert_eq!(
+        fixes.first().map(|f| f["beacon"].clone()),
+        Some("B07".into())
+    );
+    assert_eq!(summary["lander"], "B01", "{}", summary["lander_why"]);
+    assert_eq!(summary["beacon"], "B01");
+    assert!(summary["touchdown"]["t_s"].is_number(), "{summary}");
+    let last_b07 = fixes
+        .iter()
+        .rev()
+        .find(|f| f["beacon"] == "B07")
+        .expect("B07");
+    assert_eq!(last_b07["role"], "other");
+}

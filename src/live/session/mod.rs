@@ -33,7 +33,10 @@ mod output;
 mod roles;
 pub use clock::{AGREE_S, RECENT, TOUCHDOWN_WAIT_S};
 pub use output::{BeaconSummary, FixRecord, Summary};
-pub use roles::{ROLE_DESCENT_M, ROLE_DRAG_RANGE, ROLE_FIXES, ROLE_RMS_SLACK_M, Role};
+pub use roles::{
+    ROLE_FIXES, ROLE_INTERCEPT, ROLE_INTERCEPT_MIN_S, ROLE_MIN_DEPTH_M, ROLE_TIME_SCALE,
+    ROLE_WINDOW, Role, descends_like,
+};
 
 /// Most beacons tracked; fixes of further beacons are counted, not tracked.
 pub const MAX_BEACONS: usize = 16;

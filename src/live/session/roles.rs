@@ -3,27 +3,87 @@
 //! position only.
 //!
 //! The lander is the beacon named by `--beacon` or `[live] beacon`; when none is named, the
-//! first beacon whose first [`ROLE_FIXES`] accepted fixes descend like the mission's model: the
-//! estimator's fit to them (through the surface at the drop, any drag scale within
-//! [`ROLE_DRAG_RANGE`]) leaves an RMS residual within three times the USBL noise at their depth
-//! plus [`ROLE_RMS_SLACK_M`], over at least [`ROLE_DESCENT_M`] of descent. Until then the first
-//! beacon heard is taken as the lander.
+//! first beacon whose accepted fixes descend like the mission's model: over its last
+//! [`ROLE_WINDOW`] accepted fixes deeper than [`ROLE_MIN_DEPTH_M`] (at least [`ROLE_FIXES`]),
+//! each deeper than the one before (within three times the USBL noise), the mission's own time
+//! to each depth `T₀(z)` is a line through the drop in the fix's time, `T₀(z) = k·t`: a
+//! least-squares line `a + k·t` has `k` within [`ROLE_TIME_SCALE`] and an intercept `|a|` within
+//! [`ROLE_INTERCEPT`] of `k·t̄` (the mean time) or [`ROLE_INTERCEPT_MIN_S`]. A lander dropped at
+//! the drop and falling faster or slower than the model passes (its `k` is the time scale); a
+//! CTD rosette lowered later, or at a winch's steady speed, or going up and down, does not.
+//! Until a beacon passes, the first beacon heard is taken as the lander.
 
 use serde::Serialize;
 
 use super::{Report, Session};
-use crate::live::estimate::Estimate;
+use crate::live::estimate::{Estimate, Kept, Nominal};
 use crate::live::track::noise_floor_m;
 
-/// Accepted fixes a beacon needs before it can be recognised as the lander.
+/// Accepted fixes deeper than [`ROLE_MIN_DEPTH_M`] a beacon needs to be recognised as the lander.
 pub const ROLE_FIXES: usize = 8;
-/// The drag scales a lander's fit may take and still descend like the mission (a dive 4.5×
-/// faster or slower than the model: beyond any mis-modelled lander, far from a winch's).
-pub const ROLE_DRAG_RANGE: (f64, f64) = (0.05, 20.0);
-/// RMS slack over three times the noise floor, m.
-pub const ROLE_RMS_SLACK_M: f64 = 5.0;
-/// Descent the recognising fixes must span, m.
-pub const ROLE_DESCENT_M: f64 = 20.0;
+/// Most recent such fixes judged.
+pub const ROLE_WINDOW: usize = 30;
+/// Depth below which fixes are judged, m (the USBL noise, 2 m + 0.5 %, is then a few percent of
+/// the depth).
+pub const ROLE_MIN_DEPTH_M: f64 = 100.0;
+/// The time scales `k` a lander may have against its mission (a dive 5× faster or slower than
+/// the model, drag scales 1/25 to 25: beyond any mis-modelled lander).
+pub const ROLE_TIME_SCALE: (f64, f64) = (0.2, 5.0);
+/// Largest intercept of the line, as a fraction of `k·t̄`.
+pub const ROLE_INTERCEPT: f64 = 0.1;
+/// Largest intercept allowed however early the fixes, s (USBL noise over a short span).
+pub const ROLE_INTERCEPT_MIN_S: f64 = 60.0;
+
+/// The mission's time to `depth_m` (the inverse of [`Nominal::at`], by bisection), s.
+fn nominal_time_s(nominal: &Nominal, depth_m: f64) -> f64 {
+    let (mut lo, mut hi) = (0.0, nominal.landing_s);
+    for _ in 0..48 {
+        let mid = 0.5 * (lo + hi);
+        if nominal.at(mid).0 < depth_m {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// Whether `kept` fixes descend like `nominal` (module docs): the time scale and the
+/// intercept when they do.
+pub fn descends_like(nominal: &Nominal, kept: &[Kept]) -> Option<(f64, f64)> {
+    let deep: Vec<&Kept> = kept
+        .iter()
+        .filter(|p| p.depth_m >= ROLE_MIN_DEPTH_M && p.depth_m < nominal.seabed_m)
+        .collect();
+    let deep = &deep[deep.len().saturating_sub(ROLE_WINDOW)..];
+    if deep.len() < ROLE_FIXES {
+        return None;
+    }
+    let monotone = deep
+        .windows(2)
+        .all(|w| w[1].depth_m >= w[0].depth_m - 3.0 * noise_floor_m(w[0].depth_m));
+    if !monotone {
+        return None;
+    }
+    let pts: Vec<(f64, f64)> = deep
+        .iter()
+        .map(|p| (p.t_s, nominal_time_s(nominal, p.depth_m)))
+        .collect();
+    let n = pts.len() as f64;
+    let (mt, my) = pts
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (t, y)| (a + t / n, b + y / n));
+    let sxx: f64 = pts.iter().map(|(t, _)| (t - mt).powi(2)).sum();
+    let sxy: f64 = pts.iter().map(|(t, y)| (t - mt) * (y - my)).sum();
+    if sxx <= 0.0 {
+        return None;
+    }
+    let k = sxy / sxx;
+    let a = my - k * mt;
+    let ok = (ROLE_TIME_SCALE.0..=ROLE_TIME_SCALE.1).contains(&k)
+        && a.abs() <= (ROLE_INTERCEPT * k * mt).max(ROLE_INTERCEPT_MIN_S);
+    ok.then_some((k, a))
+}
 
 /// A beacon's role.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -77,27 +137,16 @@ impl Session {
         }
         let d = &self.dives[i];
         let kept = d.estimator.kept();
-        let e = d.estimator.estimate();
-        let (Some(first), Some(last), Some(k), Some(rms)) =
-            (kept.first(), kept.last(), e.drag_scale, e.rms_m)
-        else {
+        let Some((k, _)) = descends_like(d.estimator.nominal(), kept) else {
             return;
         };
-        let like = kept.len() >= ROLE_FIXES
-            && e.fitted
-            && (ROLE_DRAG_RANGE.0..=ROLE_DRAG_RANGE.1).contains(&k)
-            && rms <= 3.0 * noise_floor_m(last.depth_m) + ROLE_RMS_SLACK_M
-            && last.depth_m - first.depth_m >= ROLE_DESCENT_M;
-        if !like {
-            return;
-        }
+        let last = kept.last().map_or(0.0, |p| p.depth_m);
         self.lander = Some(d.beacon.clone());
         self.lander_why = Some(format!(
             "{}: the first beacon whose fixes descend like the mission's model ({} fixes to \
-             {:.0} m, drag scale {k:.2}, RMS {rms:.1} m)",
+             {last:.0} m, falling {k:.2}× as fast as the model)",
             d.beacon,
             kept.len(),
-            last.depth_m
         ));
         if self.selected != Some(i) {
             self.selected = Some(i);
