@@ -44,11 +44,29 @@ pub struct CruiseArgs {
     /// 1970-2200); the drops are then also given as UTC times.
     #[arg(long, value_name = "TIME")]
     pub start: Option<String>,
+    /// The order to dive the stations in: as in the list, or the one that steams the least
+    /// (exact up to 12 stations, at most 1000).
+    #[arg(long, value_enum, default_value_t = OrderArg::File)]
+    pub order: OrderArg,
+    /// The ship's position (or port) at the start, `LAT,LON` in decimal degrees (north and
+    /// east positive): the ship steams from there to the first station, and `--order
+    /// shortest` starts there.
+    #[arg(long, value_name = "LAT,LON", allow_hyphen_values = true)]
+    pub from: Option<String>,
     /// Folder of dive logs named after their station (`ST00.csv`, the CSV `lander live
     /// --record` writes, with its `# dive:` line): the stations dived so far are calibrated on
     /// and the rest planned with what they teach.
     #[arg(long, value_name = "DIR")]
     pub dives: Option<PathBuf>,
+}
+
+/// The values of `--order`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum OrderArg {
+    /// As in the station list.
+    File,
+    /// The order that steams the least, from the best first station or from `--from`.
+    Shortest,
 }
 
 /// Most dive logs read from `--dives` (one per station at most).
@@ -138,9 +156,22 @@ pub fn run(args: &CruiseArgs) -> Result<ExitCode, CliError> {
         threads: 0,
         start_unix_s,
     };
+    let route = cruise::Route {
+        order: match args.order {
+            OrderArg::File => cruise::Order::File,
+            OrderArg::Shortest => cruise::Order::Shortest,
+        },
+        from: match &args.from {
+            Some(text) => Some(crate::geo::parse_lat_lon(text).map_err(|e| {
+                CliError::Usage(format!("--from = '{}': {e}", crate::input::echo(text)))
+            })?),
+            None => None,
+        },
+    };
     let plan =
-        cruise::plan_cruise_with_dives(&m, &list, &dives, &options).map_err(|e| match e {
+        cruise::plan_cruise_routed(&m, &list, &dives, &options, &route).map_err(|e| match e {
             cruise::CruiseError::Mission(why) => CliError::Usage(format!("{mission_file}: {why}")),
+            cruise::CruiseError::Route(why) => CliError::Usage(format!("{file}: {why}")),
             station @ cruise::CruiseError::Station { .. } => {
                 CliError::Usage(format!("{file}:{station}"))
             }
@@ -248,6 +279,7 @@ pub fn plan_for_tui(
     };
     cruise::plan_cruise(m, &list, &options).map_err(|e| match e {
         cruise::CruiseError::Mission(why) => CliError::Usage(format!("--stations: {why}")),
+        cruise::CruiseError::Route(why) => CliError::Usage(format!("{file}: {why}")),
         station @ cruise::CruiseError::Station { .. } => {
             CliError::Usage(format!("{file}:{station}"))
         }

@@ -93,7 +93,7 @@ mod tests {
             "descent_time_h": {"p5": 1.7631908260691775, "p50": 2.0, "p95": 3.123456789},
             "band": [{"depth_m": 249.17475728155338, "time_s": {"p5": 283.66814242126105}}],
             "failure_probability": {"sinks": 0.12345678},
-            "latitude_deg": 16.960000000000001,
+            "latitude_deg": 16.960_000_3,
             "samples": 10000,
         });
         round_value(&mut v, "");

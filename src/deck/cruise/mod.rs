@@ -25,12 +25,14 @@
 
 mod clock;
 pub mod json;
+pub mod route;
 mod shortfall;
 mod station;
 
 use serde::Serialize;
 
 pub use clock::{moved, parse_utc, utc_text};
+pub use route::{Order, Route};
 
 use super::budget::{self, Budget};
 use super::checks::DeckCheck;
@@ -68,6 +70,9 @@ pub enum CruiseError {
     /// The mission lacks a table the cruise needs.
     #[error("{0}")]
     Mission(String),
+    /// The stations cannot be put in the asked order.
+    #[error("{0}")]
+    Route(String),
     /// A station cannot be planned with this mission (line, field and why).
     #[error("line {line}: {field} = {value}: {why}")]
     Station {
@@ -212,6 +217,17 @@ pub struct Cruise {
     /// Whether planning again with the shortfall added loads every other station (the search
     /// stops after a few passes).
     pub shortfall_verified: bool,
+    /// The order the stations are dived in (`file` or `shortest`).
+    pub order: Order,
+    /// The ship's start position, degrees north, when given (`--from`).
+    pub from_latitude_deg: Option<f64>,
+    /// The ship's start position, degrees east.
+    pub from_longitude_deg: Option<f64>,
+    /// The path through every station in this order, station to station (from the start
+    /// position when given), nautical miles: what the order was chosen on.
+    pub route_nm: f64,
+    /// The same path in the list's own order, nautical miles.
+    pub file_order_route_nm: f64,
 }
 
 /// One line of the shortfall: how many more of an inventory item.
@@ -448,8 +464,28 @@ pub fn plan_cruise_with_dives(
     dives: &[Option<DiveLog>],
     options: &Options,
 ) -> Result<Cruise, CruiseError> {
+    plan_cruise_routed(mission, stations, dives, options, &Route::default())
+}
+
+/// Plans `stations` with `mission` in the order of `route` (from its start position when
+/// given), learning from `dives` (a dive log per station of the list, by index): the stock and
+/// the learning follow the route's order.
+pub fn plan_cruise_routed(
+    mission: &Mission,
+    list: &[Station],
+    dives: &[Option<DiveLog>],
+    options: &Options,
+    route: &Route,
+) -> Result<Cruise, CruiseError> {
     let (b, inv, stock_start) = deck_of(mission)?;
-    check_stations(mission, stations)?;
+    check_stations(mission, list)?;
+    let route::Ordered {
+        stations,
+        logs,
+        route_nm,
+        file_order_route_nm,
+    } = route::ordered(list, dives, route)?;
+    let stations = stations.as_slice();
     let ship = mission.ship.unwrap_or(super::schema2::Ship {
         safe_working_load_kg: f64::INFINITY,
         speed_kn: None,
@@ -474,13 +510,13 @@ pub fn plan_cruise_with_dives(
         out: Vec::with_capacity(stations.len()),
         first_unloadable: None,
         clock_h: Some(0.0),
-        here: None,
+        here: route.from.map(|p| (p.latitude_deg, p.longitude_deg)),
         steaming_nm: 0.0,
         steaming_h: 0.0,
         on_station_h: 0.0,
     };
-    for (i, s) in stations.iter().enumerate() {
-        v.station(i, s, dives.get(i).and_then(Option::as_ref));
+    for (i, (s, log)) in stations.iter().zip(logs).enumerate() {
+        v.station(i, s, log);
     }
     let all_planned = v
         .out
@@ -519,5 +555,10 @@ pub fn plan_cruise_with_dives(
         shortfall,
         unloadable_with_any_stock,
         shortfall_verified,
+        order: route.order,
+        from_latitude_deg: route.from.map(|p| p.latitude_deg),
+        from_longitude_deg: route.from.map(|p| p.longitude_deg),
+        route_nm,
+        file_order_route_nm,
     })
 }

@@ -299,6 +299,7 @@ fn inventory_text(o: &mut String, c: &Cruise, inventory: &super::inventory::Inve
 /// Writes the ship time of the whole cruise (steaming plus time on station) and how many
 /// stations are not planned to `o`.
 fn totals_text(o: &mut String, c: &Cruise) {
+    route_text(o, c);
     let dived = c.stations.iter().filter(|s| s.design.is_some()).count();
     match (c.total_time_h, c.on_station_h) {
         (Some(t), Some(on)) => {
@@ -339,6 +340,26 @@ fn totals_text(o: &mut String, c: &Cruise) {
             } else {
                 String::new()
             }
+        );
+    }
+}
+
+/// Writes where the ship starts (with `--from`) and, for the shortest order, what it saves
+/// over the list's own order to `o`.
+fn route_text(o: &mut String, c: &Cruise) {
+    if let (Some(lat), Some(lon)) = (c.from_latitude_deg, c.from_longitude_deg) {
+        let _ = writeln!(o, "Start: the ship at {}", dm(lat, lon));
+    }
+    if c.order == super::cruise::Order::Shortest {
+        let saved_nm = c.file_order_route_nm - c.route_nm;
+        let _ = writeln!(
+            o,
+            "Order: shortest, {:.1} nm station to station against {:.1} nm in file order: \
+             {saved_nm:.1} nm and {:.2} h less at {} kn",
+            c.route_nm,
+            c.file_order_route_nm,
+            saved_nm / c.speed_kn,
+            crate::mission::validate::fmt_value(c.speed_kn)
         );
     }
 }
