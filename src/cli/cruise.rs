@@ -34,7 +34,7 @@ pub struct CruiseArgs {
     /// Replace an output file even if it is read-only.
     #[arg(long)]
     pub force: bool,
-    /// Monte Carlo samples per station (0-10000000; 0: none).
+    /// Monte Carlo samples per station (0-1000000; 0: none).
     #[arg(long, value_name = "N", default_value_t = 10_000)]
     pub monte_carlo: usize,
     /// Seed of the Monte Carlo.
@@ -44,11 +44,29 @@ pub struct CruiseArgs {
     /// 1970-2200); the drops are then also given as UTC times.
     #[arg(long, value_name = "TIME")]
     pub start: Option<String>,
+    /// The order to dive the stations in: as in the list, or the one that steams the least
+    /// (exact up to 12 stations, at most 1000).
+    #[arg(long, value_enum, default_value_t = OrderArg::File)]
+    pub order: OrderArg,
+    /// The ship's position (or port) at the start, `LAT,LON` in decimal degrees (north and
+    /// east positive): the ship steams from there to the first station, and `--order
+    /// shortest` starts there.
+    #[arg(long, value_name = "LAT,LON", allow_hyphen_values = true)]
+    pub from: Option<String>,
     /// Folder of dive logs named after their station (`ST00.csv`, the CSV `lander live
     /// --record` writes, with its `# dive:` line): the stations dived so far are calibrated on
     /// and the rest planned with what they teach.
     #[arg(long, value_name = "DIR")]
     pub dives: Option<PathBuf>,
+}
+
+/// The values of `--order`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum OrderArg {
+    /// As in the station list.
+    File,
+    /// The order that steams the least, from the best first station or from `--from`.
+    Shortest,
 }
 
 /// Most dive logs read from `--dives` (one per station at most).
@@ -138,9 +156,22 @@ pub fn run(args: &CruiseArgs) -> Result<ExitCode, CliError> {
         threads: 0,
         start_unix_s,
     };
+    let route = cruise::Route {
+        order: match args.order {
+            OrderArg::File => cruise::Order::File,
+            OrderArg::Shortest => cruise::Order::Shortest,
+        },
+        from: match &args.from {
+            Some(text) => Some(crate::geo::parse_lat_lon(text).map_err(|e| {
+                CliError::Usage(format!("--from = '{}': {e}", crate::input::echo(text)))
+            })?),
+            None => None,
+        },
+    };
     let plan =
-        cruise::plan_cruise_with_dives(&m, &list, &dives, &options).map_err(|e| match e {
+        cruise::plan_cruise_routed(&m, &list, &dives, &options, &route).map_err(|e| match e {
             cruise::CruiseError::Mission(why) => CliError::Usage(format!("{mission_file}: {why}")),
+            cruise::CruiseError::Route(why) => CliError::Usage(format!("{file}: {why}")),
             station @ cruise::CruiseError::Station { .. } => {
                 CliError::Usage(format!("{file}:{station}"))
             }
@@ -154,60 +185,14 @@ pub fn run(args: &CruiseArgs) -> Result<ExitCode, CliError> {
     let text = match args.format {
         Format::Text => render::text(&plan, &inventory),
         Format::Json => {
-            serde_json::to_string_pretty(&plan).map_err(|e| CliError::Output(e.to_string()))? + "\n"
+            cruise::json::to_json(&plan).map_err(|e| CliError::Output(e.to_string()))?
         }
         Format::Csv => render::csv(&plan).map_err(|e| CliError::Output(e.to_string()))?,
     };
-    let mut to_stderr = false;
-    if let Some(out) = &args.out {
-        let mut sheets = Vec::new();
-        for s in &plan.stations {
-            let Some(design) = s.design else { continue };
-            let mut station_mission = m.clone();
-            station_mission.site.name = format!(
-                "{} ({:.4}°N {:.4}°E)",
-                s.name, s.latitude_deg, s.longitude_deg
-            );
-            if let (Some(lat), Some(lon), Some(d)) =
-                (s.drop_latitude_deg, s.drop_longitude_deg, s.landing_drift_m)
-            {
-                station_mission.site.name.push_str(&format!(
-                    " · drop at {lat:.5}°N {lon:.5}°E ({d:.0} m upstream)"
-                ));
-                if let (Some(lat), Some(lon)) = (s.surface_latitude_deg, s.surface_longitude_deg) {
-                    station_mission
-                        .site
-                        .name
-                        .push_str(&format!(" · surfaces at {lat:.5}°N {lon:.5}°E"));
-                }
-            }
-            // The drag scale this station was planned with (calibrated on the dives so far).
-            station_mission.drag.scale = s.drag_scale;
-            station_mission.site.depth_m = s.depth_m;
-            let model = Model::new(&station_mission);
-            let mc = (args.monte_carlo > 0).then_some(crate::montecarlo::Options {
-                samples: args.monte_carlo,
-                seed: args.seed,
-                threads: 0,
-            });
-            let sheet = report::prepare(
-                &model,
-                &mission_file,
-                &design,
-                s.depth_m,
-                s.bottom_time_h,
-                mc.as_ref(),
-            )
-            .map_err(|e| CliError::Usage(e.to_string()))?;
-            sheets.push(report::render(&sheet, SheetFormat::Html));
-        }
-        to_stderr = super::output::write_out(
-            "--out",
-            out,
-            render::html(&plan, &sheets).as_bytes(),
-            args.force,
-        )?;
-    }
+    let to_stderr = match &args.out {
+        Some(out) => write_html(args, out, &m, &mission_file, &plan)?,
+        None => false,
+    };
     super::output::summary(&text, to_stderr);
     // Like `check`: 1 when a station has no design or its design fails a check.
     Ok(ExitCode::from(if plan.all_planned {
@@ -215,6 +200,67 @@ pub fn run(args: &CruiseArgs) -> Result<ExitCode, CliError> {
     } else {
         EXIT_CHECK_FAILED
     }))
+}
+
+/// Writes the cruise's printable HTML to `out`: the summary page, then each planned station's
+/// pre-dive sheet with the drag scale it was planned with. Returns whether the table must go
+/// to standard error (the HTML went to standard output).
+fn write_html(
+    args: &CruiseArgs,
+    out: &std::path::Path,
+    m: &mission::Mission,
+    mission_file: &str,
+    plan: &cruise::Cruise,
+) -> Result<bool, CliError> {
+    let mut sheets = Vec::new();
+    for s in &plan.stations {
+        let Some(design) = s.design else { continue };
+        let mut station_mission = m.clone();
+        station_mission.site.name = format!(
+            "{} ({})",
+            s.name,
+            render::dm(s.latitude_deg, s.longitude_deg)
+        );
+        if let (Some(lat), Some(lon), Some(d)) =
+            (s.drop_latitude_deg, s.drop_longitude_deg, s.landing_drift_m)
+        {
+            station_mission.site.name.push_str(&format!(
+                " · drop at {} ({d:.0} m upstream)",
+                render::dm(lat, lon)
+            ));
+            if let (Some(lat), Some(lon)) = (s.surface_latitude_deg, s.surface_longitude_deg) {
+                station_mission
+                    .site
+                    .name
+                    .push_str(&format!(" · surfaces at {}", render::dm(lat, lon)));
+            }
+        }
+        // The drag scale this station was planned with (calibrated on the dives so far).
+        station_mission.drag.scale = s.drag_scale;
+        station_mission.site.depth_m = s.depth_m;
+        let model = Model::new(&station_mission);
+        let mc = (args.monte_carlo > 0).then_some(crate::montecarlo::Options {
+            samples: args.monte_carlo,
+            seed: args.seed,
+            threads: 0,
+        });
+        let sheet = report::prepare(
+            &model,
+            mission_file,
+            &design,
+            s.depth_m,
+            s.bottom_time_h,
+            mc.as_ref(),
+        )
+        .map_err(|e| CliError::Usage(e.to_string()))?;
+        sheets.push(report::render(&sheet, SheetFormat::Html));
+    }
+    super::output::write_out(
+        "--out",
+        out,
+        render::html(plan, &sheets).as_bytes(),
+        args.force,
+    )
 }
 
 /// Reads and plans a station list for the planner (no Monte Carlo): bad input as for `cruise`.
@@ -233,6 +279,7 @@ pub fn plan_for_tui(
     };
     cruise::plan_cruise(m, &list, &options).map_err(|e| match e {
         cruise::CruiseError::Mission(why) => CliError::Usage(format!("--stations: {why}")),
+        cruise::CruiseError::Route(why) => CliError::Usage(format!("{file}: {why}")),
         station @ cruise::CruiseError::Station { .. } => {
             CliError::Usage(format!("{file}:{station}"))
         }

@@ -12,7 +12,8 @@ use clap::{ArgGroup, Args, ValueEnum};
 use super::args::DesignArgs;
 use super::{CliError, EXIT_OK};
 use crate::live::estimate::State;
-use crate::live::record::Recording;
+use crate::live::nmea_udp::NmeaUdp;
+use crate::live::record::{DiveLog, Recording};
 use crate::live::sentence::OperatorEvent;
 use crate::live::session::{self, Report, Session, format_utc, parse_drop_time};
 use crate::live::source::{self, Event, LineSplitter, SourceSpec};
@@ -28,6 +29,12 @@ pub enum LiveFormat {
     /// One readable line per fix.
     Text,
 }
+
+/// Slowest `--speed` but 0: a hundredth of real time (a 4-hour dive in 17 days; slower never
+/// moves on a watch's time scale).
+pub const MIN_SPEED: f64 = 0.01;
+/// Fastest `--speed`: a 4-hour dive in 0.14 s, faster than any display (0 is "at once").
+pub const MAX_SPEED: f64 = 100_000.0;
 
 /// Where the feed comes from: one source, or a deck box on `--serial` with the ship's GGA on
 /// `--udp` or `--tcp`.
@@ -54,7 +61,7 @@ pub struct SourceArgs {
     /// files (a deck box's log and the ship's GPS log) are merged by time.
     #[arg(long, value_name = "FILE", num_args = 1..)]
     pub replay: Vec<PathBuf>,
-    /// Speed of --replay: 1 real time, 0 as fast as possible (0-100000).
+    /// Speed of --replay: 1 real time, 0 as fast as possible (0, or 0.01-100000).
     #[arg(
         long,
         value_name = "X",
@@ -67,9 +74,10 @@ pub struct SourceArgs {
 impl SourceArgs {
     /// The sources, checked.
     pub fn spec(&self) -> Result<Vec<SourceSpec>, CliError> {
-        if !(self.speed.is_finite() && (0.0..=100_000.0).contains(&self.speed)) {
+        if !(self.speed == 0.0 || (MIN_SPEED..=MAX_SPEED).contains(&self.speed)) {
             return Err(CliError::Usage(format!(
-                "--speed {}: must be a number from 0 (as fast as possible) to 100000",
+                "--speed {}: must be 0 (as fast as possible) or from {MIN_SPEED} to {MAX_SPEED} \
+                 times real time",
                 self.speed
             )));
         }
@@ -153,6 +161,11 @@ pub struct LiveArgs {
     /// No colours in the live view (also with a non-empty NO_COLOR).
     #[arg(long)]
     pub no_color: bool,
+    /// Send the lander, its predicted landing point and its predicted surfacing point to a
+    /// chart plotter as NMEA 0183 (`TLL` targets 1-3, a `WPL` waypoint `LANDER UP`), by UDP to
+    /// HOST:PORT; may be given up to 16 times.
+    #[arg(long, value_name = "HOST:PORT")]
+    pub nmea_out: Vec<String>,
 }
 
 /// Arguments of `import-track`.
@@ -195,13 +208,45 @@ fn header(s: &Session, what: &str) -> Vec<String> {
         format!("lander {what}: accepted USBL fixes of one descent"),
         s.dive_line(),
         format!(
-            "drop (UTC): {}",
+            "{}{}",
+            crate::live::record::DROP_HEADER.trim_start_matches("# "),
             s.track()
                 .drop_utc_s()
-                .map_or("not yet known".into(), format_utc)
+                .map_or(crate::live::record::DROP_UNKNOWN.into(), format_utc)
         ),
         "depths above the surface are written as 0".into(),
     ]
+}
+
+/// The raw log, the dive log with its write-error count, and a second handle on the raw log for
+/// the operator's events, when `--record DIR` is given; the command line's drop and release go
+/// in the raw log first, so every follower of the recording sees them.
+type Opened = (
+    Option<crate::live::record::LineFile>,
+    Option<crate::live::record::DiveLog>,
+    Option<crate::live::record::LineFile>,
+);
+
+fn open_recording(a: &LiveArgs, s: &Session, release: Option<f64>) -> Result<Opened, CliError> {
+    Ok(match &a.record {
+        Some(dir) => {
+            let mut r =
+                Recording::open(dir, a.append, &header(s, "live")).map_err(CliError::Usage)?;
+            // What the operator said on the command line goes in the raw log first, so every
+            // follower of the recording sees it.
+            let drop = a.drop_time.as_deref().map(parse_drop_time).transpose();
+            if let Ok(Some(t)) = drop {
+                r.raw.write_line(OperatorEvent::Drop(t).line().as_bytes());
+            }
+            if let Some(t) = release {
+                r.raw
+                    .write_line(OperatorEvent::Release(t).line().as_bytes());
+            }
+            let events = r.raw.try_clone().map_err(CliError::Usage)?;
+            (Some(r.raw), Some(DiveLog::new(r.log)), Some(events))
+        }
+        None => (None, None, None),
+    })
 }
 
 /// Runs `lander live`.
@@ -227,31 +272,17 @@ pub fn run(a: &LiveArgs) -> Result<ExitCode, CliError> {
     if let Some(t) = release {
         s.release_at(t);
     }
-    let (raw, mut log, mut events) = match &a.record {
-        Some(dir) => {
-            let mut r =
-                Recording::open(dir, a.append, &header(&s, "live")).map_err(CliError::Usage)?;
-            // What the operator said on the command line goes in the raw log first, so every
-            // follower of the recording sees it.
-            let drop = a.drop_time.as_deref().map(parse_drop_time).transpose();
-            if let Ok(Some(t)) = drop {
-                r.raw.write_line(OperatorEvent::Drop(t).line().as_bytes());
-            }
-            if let Some(t) = release {
-                r.raw
-                    .write_line(OperatorEvent::Release(t).line().as_bytes());
-            }
-            let events = r.raw.try_clone().map_err(CliError::Usage)?;
-            (Some(r.raw), Some((r.log, r.errors)), Some(events))
-        }
-        None => (None, None, None),
-    };
+    let (raw, mut log, mut events) = open_recording(a, &s, release)?;
+    let mut nmea = (!a.nmea_out.is_empty())
+        .then(|| NmeaUdp::open(&a.nmea_out))
+        .transpose()
+        .map_err(CliError::Usage)?;
     let feed = source::start_all(&spec, raw).map_err(CliError::Usage)?;
     let format = match a.format {
         LiveFormat::Tui if std::io::stdout().is_terminal() => {
             let color =
                 super::tui::colors_allowed(a.no_color, std::env::var_os("NO_COLOR").as_deref());
-            return crate::tui::live::run(s, feed, &spec, log, events.take(), color)
+            return crate::tui::live::run(s, feed, &spec, log, events.take(), color, nmea)
                 .map(|()| ExitCode::from(EXIT_OK))
                 .map_err(|e| CliError::Output(format!("live view: {e}")));
         }
@@ -306,17 +337,30 @@ pub fn run(a: &LiveArgs) -> Result<ExitCode, CliError> {
                 let Some(report) = s.line(&bytes) else {
                     continue;
                 };
-                if let (Some(f), Some((log, _))) = (report.fix.as_ref(), log.as_mut())
-                    && f.accepted()
-                    && s.beacon() == Some(report.beacon.as_str())
-                    && matches!(report.state, State::Descending | State::Stalled)
-                    && let Some(t) = f.t_s
-                {
-                    log.write_line(format!("{t:.2},{:.2}", f.depth_m.max(0.0)).as_bytes());
+                if let Some(n) = nmea.as_mut() {
+                    n.report(&s, &report);
+                }
+                if let Some(log) = log.as_mut() {
+                    log.drop_known(s.track().drop_utc_s().map(format_utc).as_deref());
+                    if let Some(f) = report.fix.as_ref()
+                        && f.accepted()
+                        && s.beacon() == Some(report.beacon.as_str())
+                        && matches!(report.state, State::Descending | State::Stalled)
+                        && let Some(t) = f.t_s
+                    {
+                        log.fix(t, f.depth_m);
+                    }
                 }
                 if report.fix.as_ref().is_some_and(|f| f.accepted()) {
                     last_accepted = Instant::now();
                     silence_reported = false;
+                }
+                // With --beacon the text is the lander's alone; JSON says each role.
+                if a.beacon.is_some()
+                    && format == LiveFormat::Text
+                    && report.role != session::Role::Lander
+                {
+                    continue;
                 }
                 let line = match format {
                     LiveFormat::Json => serde_json::to_string(&s.record(&report))
@@ -331,9 +375,7 @@ pub fn run(a: &LiveArgs) -> Result<ExitCode, CliError> {
             Event::End => break,
         }
     }
-    let errors = log
-        .as_ref()
-        .map_or(0, |(_, e)| e.load(std::sync::atomic::Ordering::Relaxed));
+    let errors = log.as_ref().map_or(0, DiveLog::errors);
     let summary = s.summary();
     let text = match format {
         LiveFormat::Json => {
@@ -341,21 +383,30 @@ pub fn run(a: &LiveArgs) -> Result<ExitCode, CliError> {
             if let Some(m) = v.as_object_mut() {
                 m.insert("dropped_lines".into(), feed.dropped().into());
                 m.insert("record_write_errors".into(), errors.into());
+                if let Some(n) = &nmea {
+                    m.insert("nmea_sent".into(), n.sent().into());
+                    m.insert("nmea_send_errors".into(), n.errors().into());
+                }
             }
             v.to_string()
         }
-        _ => summary_text(&summary, feed.dropped(), errors),
+        _ => summary_text(&summary, feed.dropped(), errors) + &nmea_text(nmea.as_ref()),
     };
     let _ = writeln!(out, "{text}").and_then(|()| out.flush());
     Ok(ExitCode::from(EXIT_OK))
 }
 
 use crate::format::{hms, since_drop};
+use crate::live::position;
 
 /// One readable line per fix (`--format text`).
 pub fn text_line(s: &Session, r: &Report) -> String {
     let mut line = String::new();
     let fix = r.fix.as_ref();
+    let origin = s.origin_of(&r.beacon);
+    let dm = |e: Option<f64>, n: Option<f64>| {
+        position::dm(origin, position::pair(e, n)).map_or_else(String::new, |p| format!(" {p}"))
+    };
     line.push_str(
         &fix.and_then(|f| f.utc_s)
             .map_or_else(|| "--:--:--".into(), |u| format_utc(u)[..8].to_string()),
@@ -371,6 +422,7 @@ pub fn text_line(s: &Session, r: &Report) -> String {
         if let (Some(e), Some(n)) = (f.east_m, f.north_m) {
             line.push_str(&format!("  E {e:6.0} N {n:6.0}"));
         }
+        line.push_str(&dm(f.east_m, f.north_m));
     }
     if let Some((_, why)) = &r.rejected {
         if r.before_drop {
@@ -383,23 +435,20 @@ pub fn text_line(s: &Session, r: &Report) -> String {
     line.push_str(&format!("  {}", r.state.word()));
     let e = &r.estimate;
     if let Some(eta) = e.eta_s {
-        let clock = s.utc_of(eta).map(|u| format_utc(u)[..8].to_string());
         let now = fix.and_then(|f| f.t_s).unwrap_or(0.0);
-        match (r.state, clock) {
-            (State::Landed | State::Releasing | State::Ascending | State::Surfaced, Some(c)) => {
-                line.push_str(&format!("  landed {c} ({})", since_drop(eta)));
-            }
-            (_, Some(c)) => line.push_str(&format!("  ETA {c} in {}", hms(eta - now))),
-            (State::Landed | State::Releasing | State::Ascending | State::Surfaced, None) => {
-                line.push_str(&format!("  landed {}", since_drop(eta)));
-            }
-            (_, None) => line.push_str(&format!("  ETA {} in {}", since_drop(eta), hms(eta - now))),
+        let down = matches!(
+            r.state,
+            State::Landed | State::Releasing | State::Ascending | State::Surfaced
+        );
+        let at = when(s, eta);
+        if down {
+            line.push_str(&format!("  landed {at}"));
+        } else if eta >= now {
+            line.push_str(&format!("  ETA {at} in {}", hms(eta - now)));
+        } else {
+            line.push_str(&format!("  ETA {at} overdue by {}", hms(now - eta)));
         }
-        if let (Some(p5), Some(p95)) = (e.eta_p5_s, e.eta_p95_s)
-            && p95 > p5
-        {
-            line.push_str(&format!(" (p5-p95 T+{}-{})", hms(p5), hms(p95)));
-        }
+        line.push_str(&band(s, e.eta_p5_s, e.eta_p95_s));
     }
     if let (Some(d), Some(sd)) = (e.drag_scale, e.drag_scale_sd) {
         let mark = if e.fitted { "" } else { " (mission)" };
@@ -410,6 +459,7 @@ pub fn text_line(s: &Session, r: &Report) -> String {
         if let Some(el) = e.ellipse {
             line.push_str(&format!(" ±{:.0} m", el.semi_major_m));
         }
+        line.push_str(&dm(e.landing_east_m, e.landing_north_m));
     }
     if let Some(t0) = e.liftoff_t_s {
         line.push_str(&format!("  lift-off T+{}", hms(t0)));
@@ -417,30 +467,56 @@ pub fn text_line(s: &Session, r: &Report) -> String {
         line.push_str(&format!("  release sent T+{}", hms(cmd)));
     }
     if let Some(up) = e.eta_surface_s {
-        let clock = s.utc_of(up).map_or_else(
-            || format!("T+{}", hms(up)),
-            |u| format_utc(u)[..8].to_string(),
-        );
+        let clock = when(s, up);
         let word = if r.state == State::Surfaced {
             "surfaced"
         } else {
             "surfaces"
         };
         line.push_str(&format!("  {word} {clock}"));
-        if let (Some(p5), Some(p95)) = (e.eta_surface_p5_s, e.eta_surface_p95_s)
-            && p95 > p5
-        {
-            line.push_str(&format!(" (p5-p95 T+{}-{})", hms(p5), hms(p95)));
-        }
+        line.push_str(&band(s, e.eta_surface_p5_s, e.eta_surface_p95_s));
         if let (Some(se), Some(sn)) = (e.surface_east_m, e.surface_north_m) {
             line.push_str(&format!(" at E {se:.0} N {sn:.0}"));
         }
+        line.push_str(&dm(e.surface_east_m, e.surface_north_m));
     }
     if let Some(k) = e.ascent_scale {
         line.push_str(&format!("  ascent ×{k:.2}"));
     }
     for alarm in &r.alarms {
         line.push_str(&format!("  {}", alarm.describe()));
+    }
+    line
+}
+
+/// A time since the drop as the text shows it: UTC `HH:MM:SS` when the feed has UTC times,
+/// else `T+H:MM:SS`.
+fn when(s: &Session, t_s: f64) -> String {
+    s.utc_of(t_s)
+        .map_or_else(|| since_drop(t_s), |u| format_utc(u)[..8].to_string())
+}
+
+/// A p5-p95 band in the same time base as the time it follows ([`when`]); empty when there is
+/// no band.
+fn band(s: &Session, p5: Option<f64>, p95: Option<f64>) -> String {
+    match (p5, p95) {
+        (Some(p5), Some(p95)) if p95 > p5 => format!(" (p5-p95 {}-{})", when(s, p5), when(s, p95)),
+        _ => String::new(),
+    }
+}
+
+/// The NMEA-out line of the summary: what was sent where, and the failures.
+fn nmea_text(nmea: Option<&NmeaUdp>) -> String {
+    let Some(n) = nmea else {
+        return String::new();
+    };
+    let mut line = format!("\n  NMEA out: {} sentences to {}", n.sent(), n.describe());
+    if n.errors() > 0 {
+        line.push_str(&format!(
+            "\n  {} NMEA sends failed (last: {})",
+            n.errors(),
+            n.last_error().unwrap_or("?")
+        ));
     }
     line
 }
@@ -501,13 +577,23 @@ fn summary_text(s: &session::Summary, dropped: u64, errors: u64) -> String {
             out.push_str(&format!(", E {e:.0} N {n:.0} m of the drop point"));
         }
     }
+    let surfaced = s.state == State::Surfaced;
+    out.push_str(&position::summary_text(
+        &s.position,
+        s.touchdown.is_some(),
+        surfaced,
+    ));
     if s.beacons.len() > 1 {
         let list: Vec<String> = s
             .beacons
             .iter()
             .map(|b| {
+                let role = match b.role {
+                    session::Role::Lander => "the lander",
+                    session::Role::Other => "position only",
+                };
                 format!(
-                    "{} {} fixes ({} accepted, {})",
+                    "{} {} fixes ({} accepted, {}, {role})",
                     b.beacon,
                     b.fixes,
                     b.accepted,
@@ -516,6 +602,9 @@ fn summary_text(s: &session::Summary, dropped: u64, errors: u64) -> String {
             })
             .collect();
         out.push_str(&format!("\n  beacons: {}", list.join("; ")));
+        if let Some(why) = &s.lander_why {
+            out.push_str(&format!("\n  lander: {why}"));
+        }
     }
     if !s.alarms.is_empty() {
         out.push_str(&format!("\n  alarms: {}", s.alarms.join(", ")));
@@ -527,6 +616,9 @@ fn summary_text(s: &session::Summary, dropped: u64, errors: u64) -> String {
                 ", {c} (lander calibrate on the accepted fixes)"
             ))
         ));
+    }
+    if let Some(why) = &s.release_refused {
+        out.push_str(&format!("\n  release command not used: {why}"));
     }
     if let Some(why) = &s.calibrate_refused {
         out.push_str(&format!("\n  calibration refused: {why}"));

@@ -3,8 +3,9 @@
 
 use serde::Serialize;
 
-use super::{Counts, Report, Session, format_utc};
+use super::{Counts, Report, Role, Session, format_utc};
 use crate::live::estimate::{Alarm, Ellipse, State, Touchdown};
+use crate::live::position::Positions;
 
 impl Session {
     /// The end-of-input summary of the followed beacon, with a full calibration of its accepted
@@ -52,11 +53,14 @@ impl Session {
         Summary {
             kind: "summary",
             beacon: self.beacon().map(str::to_string),
+            lander: self.lander().map(str::to_string),
+            lander_why: self.lander_why(),
             beacons: self
                 .dives
                 .iter()
                 .map(|d| BeaconSummary {
                     beacon: d.beacon.clone(),
+                    role: self.role(&d.beacon),
                     fixes: self.counts.by_beacon.get(&d.beacon).copied().unwrap_or(0),
                     accepted: d.estimator.kept().len() as u64,
                     state: d.estimator.state(),
@@ -90,7 +94,21 @@ impl Session {
                 .collect(),
             calibrate_drag_scale: calibrate.as_ref().and_then(|r| r.as_ref().ok().copied()),
             calibrate_refused: calibrate.and_then(|r| r.err()),
+            release_refused: self.release_refused.clone(),
+            position: Positions::new(
+                self.track().origin(),
+                kept.iter().rev().find_map(|p| p.en),
+                &e,
+            ),
         }
+    }
+
+    /// The geographic origin (the drop point) of the east and north of beacon `id`'s track.
+    pub fn origin_of(&self, id: &str) -> Option<crate::geo::LatLon> {
+        self.dives
+            .iter()
+            .find(|d| d.beacon == id)
+            .and_then(|d| d.track.origin())
     }
 
     /// The UTC time of day of `t_s` since the followed beacon's drop, s, when known.
@@ -122,6 +140,7 @@ impl Session {
         FixRecord {
             kind: "fix",
             beacon: r.beacon.clone(),
+            role: r.role,
             utc: fix.and_then(|f| f.utc_s).map(format_utc),
             t_s: fix.and_then(|f| f.t_s),
             depth_m: fix.map(|f| f.depth_m),
@@ -156,6 +175,11 @@ impl Session {
             surface_north_m: e.surface_north_m,
             surface_ellipse: e.surface_ellipse,
             alarms: r.alarms.iter().map(Alarm::word).collect(),
+            position: Positions::new(
+                self.origin_of(&r.beacon),
+                fix.and_then(|f| crate::live::position::pair(f.east_m, f.north_m)),
+                e,
+            ),
         }
     }
 }
@@ -168,6 +192,8 @@ pub struct FixRecord {
     pub kind: &'static str,
     /// The beacon (transponder) id; `RNG<kHz>` for a deck box's release.
     pub beacon: String,
+    /// `lander` (predictions, checks, alarms) or `other` (a position only).
+    pub role: Role,
     /// UTC time of the fix, `HH:MM:SS.ss`.
     pub utc: Option<String>,
     /// Time since the drop, s.
@@ -236,6 +262,9 @@ pub struct FixRecord {
     pub surface_ellipse: Option<Ellipse>,
     /// Alarm words.
     pub alarms: Vec<&'static str>,
+    /// The same positions in degrees (the ellipses stay in metres).
+    #[serde(flatten)]
+    pub position: Positions,
 }
 
 /// The object printed at the end of input.
@@ -246,6 +275,10 @@ pub struct Summary {
     pub kind: &'static str,
     /// The followed beacon.
     pub beacon: Option<String>,
+    /// The lander's beacon.
+    pub lander: Option<String>,
+    /// Why that beacon is the lander (named, or recognised by its descent).
+    pub lander_why: Option<String>,
     /// Every beacon heard.
     pub beacons: Vec<BeaconSummary>,
     /// Final state.
@@ -294,6 +327,11 @@ pub struct Summary {
     pub calibrate_drag_scale: Option<f64>,
     /// Why that calibration was refused.
     pub calibrate_refused: Option<String>,
+    /// Why the release command was not used (one before the touchdown: a mid-water release).
+    pub release_refused: Option<String>,
+    /// The drop, the lander's last placed fix, the landing and the surfacing points in degrees.
+    #[serde(flatten)]
+    pub position: Positions,
 }
 
 /// One beacon in the summary.
@@ -301,6 +339,8 @@ pub struct Summary {
 pub struct BeaconSummary {
     /// The id.
     pub beacon: String,
+    /// Its role.
+    pub role: Role,
     /// Fixes heard.
     pub fixes: u64,
     /// Fixes accepted.

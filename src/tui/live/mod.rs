@@ -17,6 +17,7 @@ use std::time::{Duration, Instant};
 use crossterm::event::{Event as TermEvent, KeyCode, KeyEventKind, KeyModifiers};
 
 use crate::live::estimate::State;
+use crate::live::nmea_udp::NmeaUdp;
 use crate::live::record::LineFile;
 use crate::live::sentence::OperatorEvent;
 use crate::live::session::Session;
@@ -78,6 +79,8 @@ pub struct LiveView {
     pub others: std::collections::BTreeMap<String, Drawn>,
     /// An operator's event (a key) for the raw log, taken by the loop.
     pub event: Option<OperatorEvent>,
+    /// The chart plotters' NMEA sender (`--nmea-out`), fed every report.
+    pub nmea: Option<NmeaUdp>,
 }
 
 /// The points drawn for one beacon: accepted (t min, depth m), rejected, track (east, north m).
@@ -109,6 +112,7 @@ impl LiveView {
             live: sources.iter().any(SourceSpec::is_live),
             others: std::collections::BTreeMap::new(),
             event: None,
+            nmea: None,
         }
     }
 
@@ -116,6 +120,9 @@ impl LiveView {
     /// (t s, depth m) for the dive-log recording.
     pub fn line(&mut self, bytes: &[u8]) -> Option<(f64, f64)> {
         let report = self.session.line(bytes)?;
+        if let Some(n) = self.nmea.as_mut() {
+            n.report(&self.session, &report);
+        }
         let fix = report.fix.as_ref()?;
         let t = fix.t_s?;
         let point = (t / 60.0, fix.depth_m);
@@ -221,6 +228,9 @@ impl LiveView {
     /// The alarms now: the session's at the last fix, with the wall-clock no-fix alarm of a
     /// live source.
     pub fn alarms(&self) -> Vec<crate::live::estimate::Alarm> {
+        if !self.following_lander() {
+            return Vec::new();
+        }
         let est = self.session.estimator();
         let last = est.last_fix_s();
         let now = match (self.live, last, self.last_fix_age_s) {
@@ -228,6 +238,13 @@ impl LiveView {
             _ => last,
         };
         est.alarms(now)
+    }
+
+    /// Whether the followed beacon is the lander's (another's has no predictions or alarms).
+    pub fn following_lander(&self) -> bool {
+        self.session
+            .beacon()
+            .is_none_or(|b| self.session.role(b) == crate::live::session::Role::Lander)
     }
 
     /// Fixes per minute over the last ten minutes of the feed's own time.
@@ -272,11 +289,13 @@ pub fn run(
     session: Session,
     feed: Feed,
     spec: &[SourceSpec],
-    mut log: Option<(LineFile, std::sync::Arc<std::sync::atomic::AtomicU64>)>,
+    mut log: Option<crate::live::record::DiveLog>,
     mut events: Option<LineFile>,
     color: bool,
+    nmea: Option<NmeaUdp>,
 ) -> Result<(), String> {
     let mut app = LiveView::new(session, spec, color);
+    app.nmea = nmea;
     let mut terminal = crate::tui::enter_terminal().map_err(|e| e.to_string())?;
     let (inputs, subscription) = match crate::tui::terminal_inputs() {
         Ok(i) => i,
@@ -300,10 +319,13 @@ pub fn run(
         while batch < 2000 {
             match feed.rx.try_recv() {
                 Ok(Event::Line(bytes)) => {
-                    if let Some((t, depth)) = app.line(&bytes)
-                        && let Some((log, _)) = log.as_mut()
-                    {
-                        log.write_line(format!("{t:.2},{:.2}", depth.max(0.0)).as_bytes());
+                    let fix = app.line(&bytes);
+                    if let Some(log) = log.as_mut() {
+                        let drop = app.session.track().drop_utc_s();
+                        log.drop_known(drop.map(crate::live::session::format_utc).as_deref());
+                        if let Some((t, depth)) = fix {
+                            log.fix(t, depth);
+                        }
                     }
                     dirty = true;
                 }
@@ -339,9 +361,7 @@ pub fn run(
             Err(mpsc::RecvTimeoutError::Disconnected) => break,
         }
         app.dropped = feed.dropped();
-        app.record_errors = log
-            .as_ref()
-            .map_or(0, |(_, e)| e.load(std::sync::atomic::Ordering::Relaxed));
+        app.record_errors = log.as_ref().map_or(0, crate::live::record::DiveLog::errors);
         if let (Some(ev), Some(events)) = (app.event.take(), events.as_mut()) {
             events.write_line(ev.line().as_bytes());
         }
