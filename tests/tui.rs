@@ -1557,6 +1557,68 @@ fn a_bare_pass_of_sinks_shows_its_digits_and_a_lander_that_never_lands_is_not_re
     assert!(screen.contains("too light: at"), "{screen}");
 }
 
+/// The checks pane's rows (the left column under the design pane), trimmed and joined by
+/// spaces: a wrapped sentence reads whole.
+fn checks_pane_words(screen: &str) -> String {
+    screen
+        .lines()
+        .skip(9)
+        .map(|l| l.chars().skip(1).take(34).collect::<String>())
+        .collect::<Vec<_>>()
+        .join(" ")
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+#[test]
+fn a_design_whose_checks_pass_but_whose_dives_often_fail_is_at_risk_in_the_planner() {
+    // The sea-water mission at 412 kg: 2.99 h of 3, but about half the dives take longer.
+    let mut a = seawater_app();
+    let mut keys = chars("jj");
+    keys.push(key(KeyCode::Enter));
+    keys.extend(chars("412"));
+    keys.push(key(KeyCode::Enter));
+    let screen = text(&drive(&mut a, 80, 24, keys));
+    assert_eq!(a.mission.design.ballast_kg, 412.0);
+    assert_eq!(a.derived.assessment.failures(), 0, "every check passes");
+    let v = lander::tui::view::checks::planner_verdict(&a);
+    assert_eq!(
+        v.kind,
+        lander::montecarlo::verdict::Kind::AtRisk,
+        "{}",
+        v.line
+    );
+    let p = v.failure_probability.expect("a Monte Carlo");
+    assert!(p > 0.05, "{p}");
+    let sentence = format!(
+        "✗ AT RISK: the descent takes longer than 3 h in {:.1} % of dives (5 % allowed)",
+        p * 100.0
+    );
+    assert!(checks_pane_words(&screen).contains(&sentence), "{screen}");
+    assert!(!screen.contains("READY"), "{screen}");
+    for l in screen.lines() {
+        assert!(l.chars().count() <= 80, "{l}");
+    }
+}
+
+#[test]
+fn a_dive_log_of_another_depth_is_not_drawn() {
+    // The planner at a 3050 m station: the mission's log is of its 5133 m dive.
+    let mut a = seawater_app();
+    let before = text(&drive(&mut a, 80, 24, vec![]));
+    assert!(before.contains("• log"), "{before}");
+    let mut keys = vec![key(KeyCode::Enter)];
+    keys.extend(chars("3050"));
+    keys.push(key(KeyCode::Enter));
+    let screen = text(&drive(&mut a, 80, 24, keys));
+    assert_eq!(a.mission.site.depth_m, 3050.0);
+    assert!(!screen.contains("• log"), "{screen}");
+    assert!(!screen.contains('•'), "no log fix drawn:\n{screen}");
+    assert!(!screen.contains("RMS"), "{screen}");
+    assert!(screen.contains("5133 m log hidden"), "{screen}");
+}
+
 #[test]
 fn long_lines_are_cut_at_words_and_read_in_full_in_the_log() {
     // Seven spheres: every check fails and flags pile up in the Checks panel.

@@ -281,7 +281,11 @@ fn the_sheet_shows_the_two_columns_the_log_and_the_monte_carlo_by_default() {
         "{page}"
     );
     assert!(
-        page.contains("verdict from the mission's model; calibrated to sea-trial-2021.csv"),
+        page.contains(
+            "\n# READY: all checks pass (the mission declares no uncertainty)\n\nThe verdict \
+             follows the mission's model; the model calibrated to sea-trial-2021.csv, drag scale \
+             0.4507 gives the same verdict.\n"
+        ),
         "{page}"
     );
     assert!(
@@ -474,6 +478,47 @@ fn a_design_whose_checks_pass_but_whose_dives_often_fail_is_at_risk_and_check_ex
     assert_eq!(v["calibrated"]["verdict_differs"], true);
     // Seeded: the same figures on every run.
     assert_eq!(json(&args)["failure_probability"], v["failure_probability"]);
+}
+
+#[test]
+fn the_sheet_gives_the_verdict_of_check_first_as_big_as_its_title_and_says_which_it_follows() {
+    let mut args = AT_RISK.to_vec();
+    args.extend(["--format", "json"]);
+    let v = json(&args);
+    let line = v["verdict_line"].as_str().expect("verdict_line");
+    assert!(line.starts_with("AT RISK: "), "{line}");
+    let mut sheet = AT_RISK.to_vec();
+    sheet[0] = "report";
+    // Other samples and seed on the sheet's columns: the verdict is still check's.
+    sheet.extend(["--monte-carlo", "500", "--seed", "7"]);
+    let (code, page, err) = run(&sheet);
+    assert_eq!(code, 0, "{err}");
+    let verdict = format!(
+        "<p class=\"verdict at_risk\">{}</p>",
+        lander::report::escape_html(line)
+    );
+    let at = page.find(&verdict).expect("the verdict line");
+    assert!(
+        at < page.find("<h2>").expect("sections"),
+        "before the first section"
+    );
+    assert!(
+        page.contains("h1, .verdict { font-size: 15pt;"),
+        "the title's size"
+    );
+    let follows = lander::report::escape_html(
+        "This verdict follows the mission's model, the one the mission file declares; the \
+         model calibrated to sea-trial-2021.csv, weight trim +72.3 kg, fitted to one logged \
+         dive and not adopted by the mission, would give READY",
+    );
+    assert!(page[at..].contains(&follows), "{page}");
+    assert!(!page.contains("would differ"), "{page}");
+    sheet.extend(["--format", "md"]);
+    let (code, md, err) = run(&sheet);
+    assert_eq!(code, 0, "{err}");
+    let heading = format!("\n# {}\n", lander::report::escape_markdown(line));
+    assert!(md.contains(&heading), "{md}");
+    assert!(md.find(&heading) < md.find("\n## "), "{md}");
 }
 
 #[test]

@@ -215,6 +215,16 @@ impl Verdict {
         self.kind == Kind::Ready
     }
 
+    /// The sentence without the list of each way to fail: for an AT RISK design that fails in
+    /// more than one way, `AT RISK: a check fails in 52.0 % of dives (5 % allowed)`; otherwise
+    /// [`Verdict::line`] whole.
+    pub fn headline(&self) -> &str {
+        match self.line.split_once("allowed): ") {
+            Some((head, _)) => &self.line[..head.len() + "allowed)".len()],
+            None => &self.line,
+        }
+    }
+
     /// The fraction of the Monte Carlo's dives failing `check` (`sinks`, `descent_time`,
     /// `subsidence`, `rises`); 0 where no dive fails it, null without a Monte Carlo.
     pub fn probability_of(&self, check: &str) -> Option<f64> {
@@ -401,6 +411,7 @@ mod tests {
             "AT RISK: the descent takes longer than 3 h in 48.4 % of dives (5 % allowed)"
         );
         assert!(!v.ready());
+        assert_eq!(v.headline(), v.line);
         assert_eq!(v.probability_of("descent_time"), Some(0.484));
         assert_eq!(v.probability_of("sinks"), Some(0.0));
     }
@@ -425,6 +436,10 @@ mod tests {
             v.line,
             "AT RISK: a check fails in 7.0 % of dives (5 % allowed): the descent takes longer \
              than 3 h in 4.0 %, it sinks deeper than 45 mm into the seabed in 3.0 %"
+        );
+        assert_eq!(
+            v.headline(),
+            "AT RISK: a check fails in 7.0 % of dives (5 % allowed)"
         );
     }
 

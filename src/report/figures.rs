@@ -242,30 +242,26 @@ pub(super) fn checks(s: &Sheet) -> Vec<CheckRow> {
     rows
 }
 
-/// The verdict line: the mission's model's, with the calibrated model's beside it.
+/// The verdict line, as `check` gives it: `READY: all checks pass; a check fails in 1.2 % of
+/// dives (5 % allowed)`, `AT RISK: …`, `NOT READY: …`.
 pub(super) fn verdict(s: &Sheet) -> String {
-    let mut v = if s.ready() {
-        "READY: every check passes".to_string()
-    } else {
-        "NOT READY: a check fails".to_string()
-    };
-    if let Some(c) = &s.calibrated {
-        let cal = if c.assessment.feasible() {
-            "READY"
-        } else {
-            "NOT READY"
-        };
-        v.push_str(&format!(
-            " (verdict from the mission's model; {}: {cal}, {})",
-            c.label,
-            if c.verdict_differs(&s.assessment) {
-                "the verdict would differ"
-            } else {
-                "the same verdict"
-            }
-        ));
-    }
-    v
+    s.verdict.line.clone()
+}
+
+/// Under the verdict, with a calibrated column: which model the verdict follows and why, and
+/// the calibrated model's verdict where it is another one (as `check` says it).
+pub(super) fn follows(s: &Sheet) -> Option<String> {
+    let c = s.calibrated.as_ref()?;
+    let cal = s.calibrated_verdict.as_ref()?;
+    Some(
+        crate::montecarlo::verdict::follows_line(&s.verdict, cal, &c.label).unwrap_or_else(|| {
+            format!(
+                "The verdict follows the mission's model; the model {} gives the same \
+                     verdict.",
+                c.label
+            )
+        }),
+    )
 }
 
 /// The line that points to the shipped calibrated mission, when there is one.

@@ -6,7 +6,7 @@ pub use crate::html::escape_html;
 
 use super::Sheet;
 use super::figures::{
-    ascent_line, calibrated_heading, checklist, checks, drift_lines, monte_carlo_heading,
+    ascent_line, calibrated_heading, checklist, checks, drift_lines, follows, monte_carlo_heading,
     monte_carlo_note, predictions, shipped_line, verdict,
 };
 use super::svg::descent_svg;
@@ -20,7 +20,7 @@ pub(super) fn html(s: &Sheet) -> String {
         h,
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>{}</title>\n<style>\n\
          body {{ font-family: sans-serif; font-size: 10pt; margin: 1.5em; color: #111; }}\n\
-         h1 {{ font-size: 15pt; margin: 0 0 0.1em 0; }} h2 {{ font-size: 11pt; border-bottom: 1px solid #999; margin: 0.8em 0 0.25em 0; }}\n\
+         h1, .verdict {{ font-size: 15pt; margin: 0 0 0.1em 0; }} .verdict {{ font-weight: bold; margin: 0.3em 0 0.1em 0; }} h2 {{ font-size: 11pt; border-bottom: 1px solid #999; margin: 0.8em 0 0.25em 0; }}\n\
          p, ul {{ margin: 0.25em 0; }} ul {{ padding-left: 1.4em; }}\n\
          table {{ border-collapse: collapse; margin: 0.2em 0; width: 100%; }} td, th {{ border: 1px solid #bbb; padding: 0.1em 0.4em; text-align: left; }}\n\
          td.num {{ text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }} .fail {{ font-weight: bold; }}\n\
@@ -39,6 +39,16 @@ pub(super) fn html(s: &Sheet) -> String {
         e(&s.fingerprint),
         env!("CARGO_PKG_VERSION")
     );
+    // The verdict first, as big as the title: it is what the deck reads first.
+    let _ = writeln!(
+        h,
+        "<p class=\"verdict {}\">{}</p>",
+        s.verdict.kind.key(),
+        e(&verdict(s))
+    );
+    if let Some(f) = follows(s) {
+        let _ = writeln!(h, "<p>{}</p>", e(&f));
+    }
     h.push_str("<h2>Site and design</h2>\n<table>\n");
     let d = &s.design;
     let pairs = [
@@ -112,7 +122,6 @@ pub(super) fn html(s: &Sheet) -> String {
         h.push_str("</tr>\n");
     }
     h.push_str("</table>\n");
-    let _ = writeln!(h, "<p><strong>{}</strong></p>", e(&verdict(s)));
     if let Some(l) = shipped_line(s) {
         let _ = writeln!(h, "<p class=\"small\">{}</p>", e(&l));
     }

@@ -4,7 +4,7 @@ use std::fmt::Write as _;
 
 use super::Sheet;
 use super::figures::{
-    ascent_line, calibrated_heading, checklist, checks, drift_lines, monte_carlo_heading,
+    ascent_line, calibrated_heading, checklist, checks, drift_lines, follows, monte_carlo_heading,
     monte_carlo_note, predictions, shipped_line, verdict,
 };
 use super::svg::descent_svg;
@@ -41,6 +41,11 @@ pub(super) fn markdown(s: &Sheet) -> String {
         e(&s.fingerprint),
         env!("CARGO_PKG_VERSION")
     );
+    // The verdict first, as big as the title: it is what the deck reads first.
+    let _ = writeln!(m, "# {}\n", e(&verdict(s)));
+    if let Some(f) = follows(s) {
+        let _ = writeln!(m, "{}\n", e(&f));
+    }
     let d = &s.design;
     m.push_str("## Site and design\n\n| | |\n|---|---|\n");
     for (k, v) in [
@@ -113,7 +118,7 @@ pub(super) fn markdown(s: &Sheet) -> String {
         }
         let _ = writeln!(m, "| {} |", cells.join(" | "));
     }
-    let _ = writeln!(m, "\n**{}**\n", e(&verdict(s)));
+    m.push('\n');
     if let Some(l) = shipped_line(s) {
         let _ = writeln!(m, "{}\n", e(&l));
     }

@@ -18,6 +18,7 @@ pub use svg::descent_svg;
 use crate::calibrate::miss::{self, Beside, LogMiss};
 use crate::divelog::DiveLog;
 use crate::mission::Design;
+use crate::montecarlo::verdict::{self, Nominal, Verdict};
 use crate::montecarlo::{self, McError, MonteCarlo};
 use crate::physics::{self, Assessment, Descent, Model};
 use crate::plan::{self, DivePlan};
@@ -61,6 +62,11 @@ pub struct Sheet {
     pub descent: Descent,
     /// The Monte Carlo, if run.
     pub monte_carlo: Option<MonteCarlo>,
+    /// The verdict by the mission's model, as `check` gives it ([`verdict::judge`], with the
+    /// verdict's own Monte Carlo when the sheet's columns use other samples or seed).
+    pub verdict: Verdict,
+    /// The calibrated model's verdict on the design, when the calibrated column is shown.
+    pub calibrated_verdict: Option<Verdict>,
     /// Further warnings the front end adds, printed with the checks' (e.g. the model missing
     /// its own dive log, [`crate::calibrate::miss`]).
     pub notes: Vec<String>,
@@ -103,6 +109,19 @@ impl Sheet {
         if let Some(m) = log_miss {
             self.notes.insert(0, m.line());
             self.calibrated = miss::beside(m, &self.design, self.depth_m, 10.0);
+            self.calibrated_verdict =
+                self.calibrated
+                    .as_ref()
+                    .and(m.calibrated.as_ref())
+                    .map(|c| {
+                        verdict::judge_design(
+                            &c.model,
+                            &self.design,
+                            self.depth_m,
+                            self.deck_ready(),
+                            None,
+                        )
+                    });
             self.shipped_calibrated = miss::shipped_calibrated(mission);
         }
         self.log_miss = log_miss.cloned();
@@ -116,21 +135,26 @@ impl Sheet {
         self
     }
 
-    /// Whether the design is ready by the mission's model: every check passes, it rises
-    /// after release, and the deck (if the mission has a budget) is ready.
+    /// Whether the design is READY by the mission's model: every check passes, it lands and
+    /// rises, the deck (if the mission has a budget) is ready, and the Monte Carlo's dives fail
+    /// at most as often as the mission allows.
     pub fn ready(&self) -> bool {
-        self.assessment.feasible()
-            && self.plan.ascent.rises()
-            && self
-                .deck
-                .as_ref()
-                .is_none_or(crate::deck::DesignDeck::feasible)
+        self.verdict.ready()
+    }
+
+    /// Whether the deck is ready for the design (true without a buoyancy budget).
+    fn deck_ready(&self) -> bool {
+        self.deck
+            .as_ref()
+            .is_none_or(crate::deck::DesignDeck::feasible)
     }
 }
 
 /// Computes the sheet's figures for `design` at `depth_m`: the assessment, the dive plan with
 /// `release_after_h` (default the mission's), the simulated descent, and a Monte Carlo when
-/// `monte_carlo` is given. Costs about one descent simulation plus the Monte Carlo.
+/// `monte_carlo` is given, and the verdict. Costs about one descent simulation plus the Monte
+/// Carlo, and the verdict's Monte Carlo ([`verdict::SAMPLES`], about 25 ms) when the sheet's
+/// is not that one.
 pub fn prepare(
     model: &Model,
     mission_file: &str,
@@ -144,6 +168,31 @@ pub fn prepare(
         Some(o) => Some(montecarlo::run(model, design, depth_m, o)?),
         None => None,
     };
+    let assessment = physics::assess(model, design, depth_m);
+    let plan = plan::plan(model, design, depth_m, release_after_h);
+    let descent = physics::simulate(model, design, depth_m, 10.0);
+    let deck = crate::deck::design_deck(mission, design, depth_m);
+    // The verdict's Monte Carlo is `check`'s: the sheet's own when it is that one.
+    let same = mc
+        .as_ref()
+        .filter(|m| m.samples == verdict::SAMPLES && m.seed == verdict::SEED);
+    let own = match same {
+        Some(_) => None,
+        None => verdict::monte_carlo(model, design, depth_m),
+    };
+    let nominal = Nominal {
+        assessment: &assessment,
+        lands: descent.outcome.landing_time_s().is_some(),
+        rises: plan.ascent.rises(),
+        deck_ready: deck.as_ref().is_none_or(crate::deck::DesignDeck::feasible),
+    };
+    let verdict = verdict::judge(
+        mission,
+        nominal,
+        (!mission.uncertainty.is_zero())
+            .then_some(same.or(own.as_ref()))
+            .flatten(),
+    );
     Ok(Sheet {
         mission_name: mission.name.clone(),
         mission_file: mission_file.to_string(),
@@ -154,12 +203,14 @@ pub fn prepare(
         max_subsidence_mm: mission.limits.max_subsidence_mm,
         design: *design,
         depth_m,
-        assessment: physics::assess(model, design, depth_m),
-        plan: plan::plan(model, design, depth_m, release_after_h),
-        descent: physics::simulate(model, design, depth_m, 10.0),
+        assessment,
+        plan,
+        descent,
         monte_carlo: mc,
+        verdict,
+        calibrated_verdict: None,
         notes: Vec::new(),
-        deck: crate::deck::design_deck(mission, design, depth_m),
+        deck,
         logs: Vec::new(),
         log_miss: None,
         calibrated: None,

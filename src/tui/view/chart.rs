@@ -93,8 +93,10 @@ pub fn log_shown(app: &App) -> bool {
 }
 
 /// The chart's legend, the longest that fits in a pane `width` columns wide: the model, the
-/// Monte Carlo band, the log (whose dive, when another design is on screen) and the marks;
-/// shortened from the end, so it is never cut mid-word (`── model ⠒ p5–p95 • log │ landing`).
+/// Monte Carlo band, the log (whose dive, when another design is on screen; that it is not
+/// drawn, when it is of another depth) and the marks; shortened from the end, so it is never
+/// cut mid-word (`── model ⠒ p5–p95 • log │ landing`, `── model ⠒ p5–p95 5133 m log
+/// hidden`).
 fn legend<'a>(app: &App, theme: Theme, what: &str, width: u16) -> Vec<Span<'a>> {
     let model = Span::styled(" ── model ".to_string(), theme.color_style(theme.model()));
     let band = !app.derived.band.0.is_empty();
@@ -104,7 +106,17 @@ fn legend<'a>(app: &App, theme: Theme, what: &str, width: u16) -> Vec<Span<'a>> 
             theme.color_style(theme.band_line()),
         )
     });
+    // A log of another depth is not drawn: said so, with its depth, where it fits.
+    let hidden = !app.derived.log_depth.is_empty() && !log_shown(app);
     let log = |long: bool| {
+        if hidden {
+            let depth = format!("{:.0} m log", app.derived.logged.1);
+            let why = if long { "not drawn" } else { "hidden" };
+            return Some(Span::styled(
+                format!("{depth} {why} "),
+                theme.color_style(theme.log()),
+            ));
+        }
         log_shown(app).then(|| {
             // Whose dive the log is, when another design is on screen.
             let what = if !app.derived.on_log_dive && long {

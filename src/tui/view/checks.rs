@@ -195,20 +195,17 @@ pub fn planner_verdict(app: &App) -> Verdict {
     verdict::judge(m, nominal, mc)
 }
 
-/// The verdict's line in the pane's 34 columns: `✓ READY · P(fail) 1.2% ≤ 5%`,
-/// `✗ AT RISK · P(fail) 48.4% > 5%`, or what stops it (`✗ 1 CHECK FAILS`, `✗ NOT READY ·
-/// never lands`, …).
+/// The verdict's line: `✓ READY · P(fail) 1.2% ≤ 5%`; `✗ AT RISK: the descent takes longer
+/// than 3 h in 48.4 % of dives (5 % allowed)` (the pane wraps it); or what stops it
+/// (`✗ 1 CHECK FAILS`, `✗ NOT READY · never lands`, …).
 pub fn verdict_line(v: &Verdict, failures: usize) -> String {
     let limit = format!("{}%", trim_percent(v.max_failure_probability));
     let p = v.failure_probability.map(|p| format!("{:.1}%", p * 100.0));
     match (v.kind, p) {
         (Kind::Ready, Some(p)) => format!("{} READY · P(fail) {p} ≤ {limit}", theme::PASS_SYMBOL),
         (Kind::Ready, None) => format!("{} {}", theme::PASS_SYMBOL, summary(0)),
-        (Kind::AtRisk, p) => format!(
-            "{} AT RISK · P(fail) {} > {limit}",
-            theme::FAIL_SYMBOL,
-            p.unwrap_or_default()
-        ),
+        // The sentence `check` and the sheet give (wrapped to the pane): what fails how often.
+        (Kind::AtRisk, _) => format!("{} {}", theme::FAIL_SYMBOL, v.headline()),
         (Kind::Fails, _) => format!("{} {}", theme::FAIL_SYMBOL, summary(failures)),
         (Kind::NeverLands, _) => format!("{} NOT READY · never lands", theme::FAIL_SYMBOL),
         (Kind::DoesNotRise, _) => format!("{} NOT READY · does not rise", theme::FAIL_SYMBOL),
