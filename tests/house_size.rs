@@ -31,8 +31,6 @@ const FILE_LIMIT: usize = 800;
 const LONG_FUNCTIONS: &[&str] = &[
     "calibrate/fit/judge.rs::judge",
     "calibrate/fit/mod.rs::calibrate_dives",
-    "cli/live.rs::run",
-    "cli/live.rs::summary_text",
     "ctd/profile.rs::process",
     "deck/inventory.rs::space",
     "deck/schema2.rs::expand_doc",
@@ -53,7 +51,6 @@ const LONG_FUNCTIONS: &[&str] = &[
 const OVERLONG_FUNCTIONS: &[&str] = &[];
 /// Files over [`FILE_TARGET`] non-test lines today, to be split.
 const LONG_FILES: &[&str] = &[
-    "cli/live.rs",
     "live/estimate/mod.rs",
     "live/sentence/mod.rs",
     "live/source.rs",

@@ -140,8 +140,9 @@ pub struct Touchdown {
     pub subsidence_mm: f64,
 }
 
-/// The estimate after a fix.
-#[derive(Debug, Clone, PartialEq, Default)]
+/// The estimate after a fix; the live JSON records carry it field for field (its names are
+/// their keys).
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
 pub struct Estimate {
     /// The fitted drag scale (the mission's before a fit).
     pub drag_scale: Option<f64>,

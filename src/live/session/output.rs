@@ -4,7 +4,7 @@
 use serde::Serialize;
 
 use super::{Counts, Report, Role, Session, format_utc};
-use crate::live::estimate::{Alarm, Ellipse, State, Touchdown};
+use crate::live::estimate::{Alarm, Estimate, State, Touchdown};
 use crate::live::position::Positions;
 
 impl Session {
@@ -70,22 +70,7 @@ impl Session {
             drop_utc: self.track().drop_utc_s().map(format_utc),
             counts: self.counts.clone(),
             touchdown: self.estimator().touchdown().copied(),
-            drag_scale: e.drag_scale,
-            drag_scale_sd: e.drag_scale_sd,
-            rms_m: e.rms_m,
-            eta_s: e.eta_s,
-            eta_p5_s: e.eta_p5_s,
-            eta_p95_s: e.eta_p95_s,
-            landing_east_m: e.landing_east_m,
-            landing_north_m: e.landing_north_m,
-            release_cmd_t_s: e.release_cmd_t_s,
-            liftoff_t_s: e.liftoff_t_s,
-            ascent_scale: e.ascent_scale,
-            eta_surface_s: e.eta_surface_s,
-            eta_surface_p5_s: e.eta_surface_p5_s,
-            eta_surface_p95_s: e.eta_surface_p95_s,
-            surface_east_m: e.surface_east_m,
-            surface_north_m: e.surface_north_m,
+            estimate: e.clone(),
             alarms: self
                 .estimator()
                 .alarms(self.estimator().last_fix_s())
@@ -152,28 +137,9 @@ impl Session {
             rejected_because: r.rejected.as_ref().map(|(_, m)| m.clone()),
             rejected_word: r.rejected.as_ref().map(|(w, _)| *w),
             state: r.state,
-            eta_s: e.eta_s,
-            eta_p5_s: e.eta_p5_s,
-            eta_p95_s: e.eta_p95_s,
+            estimate: e.clone(),
             eta_utc: utc(e.eta_s),
-            drag_scale: e.drag_scale,
-            drag_scale_sd: e.drag_scale_sd,
-            fitted: e.fitted,
-            landing_velocity_m_s: e.landing_velocity_m_s,
-            subsidence_mm: e.subsidence_mm,
-            landing_east_m: e.landing_east_m,
-            landing_north_m: e.landing_north_m,
-            ellipse: e.ellipse,
-            release_cmd_t_s: e.release_cmd_t_s,
-            liftoff_t_s: e.liftoff_t_s,
-            ascent_scale: e.ascent_scale,
-            eta_surface_s: e.eta_surface_s,
-            eta_surface_p5_s: e.eta_surface_p5_s,
-            eta_surface_p95_s: e.eta_surface_p95_s,
             eta_surface_utc: utc(e.eta_surface_s),
-            surface_east_m: e.surface_east_m,
-            surface_north_m: e.surface_north_m,
-            surface_ellipse: e.surface_ellipse,
             alarms: r.alarms.iter().map(Alarm::word).collect(),
             position: Positions::new(
                 self.origin_of(&r.beacon),
@@ -216,50 +182,15 @@ pub struct FixRecord {
     pub rejected_word: Option<&'static str>,
     /// `waiting|descending|landed|releasing|ascending|surfaced|stalled`.
     pub state: State,
-    /// Predicted landing time since the drop, s.
-    pub eta_s: Option<f64>,
-    /// Its 5th percentile, s.
-    pub eta_p5_s: Option<f64>,
-    /// Its 95th percentile, s.
-    pub eta_p95_s: Option<f64>,
+    /// The estimate after the fix ([`Estimate`]: the drag scale, the landing and surfacing
+    /// times with their bands, points and ellipses, the release and lift-off), its fields as
+    /// keys.
+    #[serde(flatten)]
+    pub estimate: Estimate,
     /// Predicted landing, UTC.
     pub eta_utc: Option<String>,
-    /// Fitted drag scale.
-    pub drag_scale: Option<f64>,
-    /// Its standard deviation.
-    pub drag_scale_sd: Option<f64>,
-    /// Whether the drag scale was fitted to fixes (false: the mission's).
-    pub fitted: bool,
-    /// Predicted landing speed, m/s.
-    pub landing_velocity_m_s: Option<f64>,
-    /// Predicted subsidence, mm (Eq. 12).
-    pub subsidence_mm: Option<f64>,
-    /// Predicted landing point east of the drop point, m.
-    pub landing_east_m: Option<f64>,
-    /// North, m.
-    pub landing_north_m: Option<f64>,
-    /// 95 % error ellipse of the landing point.
-    pub ellipse: Option<Ellipse>,
-    /// Release command, s since the drop.
-    pub release_cmd_t_s: Option<f64>,
-    /// Lift-off, s since the drop.
-    pub liftoff_t_s: Option<f64>,
-    /// Refitted ascent speed over the planned one.
-    pub ascent_scale: Option<f64>,
-    /// Predicted (or observed) surfacing, s since the drop.
-    pub eta_surface_s: Option<f64>,
-    /// Its 5th percentile, s.
-    pub eta_surface_p5_s: Option<f64>,
-    /// Its 95th percentile, s.
-    pub eta_surface_p95_s: Option<f64>,
     /// Predicted surfacing, UTC.
     pub eta_surface_utc: Option<String>,
-    /// Predicted surfacing point east of the drop point, m.
-    pub surface_east_m: Option<f64>,
-    /// North, m.
-    pub surface_north_m: Option<f64>,
-    /// 95 % error ellipse of the surfacing point.
-    pub surface_ellipse: Option<Ellipse>,
     /// Alarm words.
     pub alarms: Vec<&'static str>,
     /// The same positions in degrees (the ellipses stay in metres).
@@ -289,38 +220,9 @@ pub struct Summary {
     pub counts: Counts,
     /// The touchdown, when seen.
     pub touchdown: Option<Touchdown>,
-    /// Last fitted drag scale.
-    pub drag_scale: Option<f64>,
-    /// Its standard deviation.
-    pub drag_scale_sd: Option<f64>,
-    /// RMS depth residual, m.
-    pub rms_m: Option<f64>,
-    /// Last predicted landing, s since the drop.
-    pub eta_s: Option<f64>,
-    /// Its 5th percentile, s.
-    pub eta_p5_s: Option<f64>,
-    /// Its 95th percentile, s.
-    pub eta_p95_s: Option<f64>,
-    /// Landing point east, m.
-    pub landing_east_m: Option<f64>,
-    /// Landing point north, m.
-    pub landing_north_m: Option<f64>,
-    /// Release command, s since the drop.
-    pub release_cmd_t_s: Option<f64>,
-    /// Lift-off, s since the drop.
-    pub liftoff_t_s: Option<f64>,
-    /// Refitted ascent speed over the planned one.
-    pub ascent_scale: Option<f64>,
-    /// Surfacing, s since the drop.
-    pub eta_surface_s: Option<f64>,
-    /// Its 5th percentile, s.
-    pub eta_surface_p5_s: Option<f64>,
-    /// Its 95th percentile, s.
-    pub eta_surface_p95_s: Option<f64>,
-    /// Surfacing point east, m.
-    pub surface_east_m: Option<f64>,
-    /// North, m.
-    pub surface_north_m: Option<f64>,
+    /// The last estimate ([`Estimate`]), its fields as keys.
+    #[serde(flatten)]
+    pub estimate: Estimate,
     /// Alarm words at the last fix.
     pub alarms: Vec<&'static str>,
     /// Drag scale `lander calibrate` fits to the accepted descent fixes.

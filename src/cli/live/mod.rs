@@ -18,6 +18,10 @@ use crate::live::sentence::OperatorEvent;
 use crate::live::session::{self, Report, Session, format_utc, parse_drop_time};
 use crate::live::source::{self, Event, LineSplitter, SourceSpec};
 
+mod text;
+pub use text::text_line;
+use text::{nmea_text, summary_text};
+
 /// How `live` shows the dive.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
 pub enum LiveFormat {
@@ -249,9 +253,9 @@ fn open_recording(a: &LiveArgs, s: &Session, release: Option<f64>) -> Result<Ope
     })
 }
 
-/// Runs `lander live`.
-pub fn run(a: &LiveArgs) -> Result<ExitCode, CliError> {
-    let spec = a.source.spec()?;
+/// The session of `lander live`'s options: the mission, the drop, the lander's beacon and the
+/// release command (returned too, for the recording).
+fn live_session(a: &LiveArgs) -> Result<(Session, Option<f64>), CliError> {
     let mut s = session(&a.design, a.drop_time.as_deref())?;
     let release = a
         .release_at
@@ -272,6 +276,65 @@ pub fn run(a: &LiveArgs) -> Result<ExitCode, CliError> {
     if let Some(t) = release {
         s.release_at(t);
     }
+    Ok((s, release))
+}
+
+/// The wall-clock no-fix alarm of a live source, as a line of `format`.
+fn silence_line(format: LiveFormat, age_s: f64, limit_s: f64) -> String {
+    match format {
+        LiveFormat::Json => serde_json::json!({
+            "type": "alarm", "alarms": ["no-fix"], "last_fix_age_s": age_s,
+        })
+        .to_string(),
+        _ => format!("⚠ no fix for {age_s:.0} s (limit {limit_s:.0} s)"),
+    }
+}
+
+/// The dive log's share of a report: the drop line once known, and the lander's accepted
+/// descent fixes.
+fn record_fix(log: &mut DiveLog, s: &Session, report: &Report) {
+    log.drop_known(s.track().drop_utc_s().map(format_utc).as_deref());
+    if let Some(f) = report.fix.as_ref()
+        && f.accepted()
+        && s.beacon() == Some(report.beacon.as_str())
+        && matches!(report.state, State::Descending | State::Stalled)
+        && let Some(t) = f.t_s
+    {
+        log.fix(t, f.depth_m);
+    }
+}
+
+/// The end-of-input summary of `lander live` in `format`, with the feed's and the recording's
+/// and the NMEA output's counts.
+fn summary_out(
+    format: LiveFormat,
+    s: &Session,
+    dropped: u64,
+    errors: u64,
+    nmea: Option<&NmeaUdp>,
+) -> String {
+    let summary = s.summary();
+    match format {
+        LiveFormat::Json => {
+            let mut v = serde_json::to_value(&summary).unwrap_or_default();
+            if let Some(m) = v.as_object_mut() {
+                m.insert("dropped_lines".into(), dropped.into());
+                m.insert("record_write_errors".into(), errors.into());
+                if let Some(n) = nmea {
+                    m.insert("nmea_sent".into(), n.sent().into());
+                    m.insert("nmea_send_errors".into(), n.errors().into());
+                }
+            }
+            v.to_string()
+        }
+        _ => summary_text(&summary, dropped, errors) + &nmea_text(nmea),
+    }
+}
+
+/// Runs `lander live`.
+pub fn run(a: &LiveArgs) -> Result<ExitCode, CliError> {
+    let spec = a.source.spec()?;
+    let (mut s, release) = live_session(a)?;
     let (raw, mut log, mut events) = open_recording(a, &s, release)?;
     let mut nmea = (!a.nmea_out.is_empty())
         .then(|| NmeaUdp::open(&a.nmea_out))
@@ -316,14 +379,7 @@ pub fn run(a: &LiveArgs) -> Result<ExitCode, CliError> {
                     let limit = s.estimator().settings().no_fix_alarm_s;
                     if age > limit {
                         silence_reported = true;
-                        let line = match format {
-                            LiveFormat::Json => serde_json::json!({
-                                "type": "alarm", "alarms": ["no-fix"], "last_fix_age_s": age,
-                            })
-                            .to_string(),
-                            _ => format!("⚠ no fix for {age:.0} s (limit {limit:.0} s)"),
-                        };
-                        if writeln!(out, "{line}").is_err() {
+                        if writeln!(out, "{}", silence_line(format, age, limit)).is_err() {
                             break;
                         }
                     }
@@ -341,15 +397,7 @@ pub fn run(a: &LiveArgs) -> Result<ExitCode, CliError> {
                     n.report(&s, &report);
                 }
                 if let Some(log) = log.as_mut() {
-                    log.drop_known(s.track().drop_utc_s().map(format_utc).as_deref());
-                    if let Some(f) = report.fix.as_ref()
-                        && f.accepted()
-                        && s.beacon() == Some(report.beacon.as_str())
-                        && matches!(report.state, State::Descending | State::Stalled)
-                        && let Some(t) = f.t_s
-                    {
-                        log.fix(t, f.depth_m);
-                    }
+                    record_fix(log, &s, &report);
                 }
                 if report.fix.as_ref().is_some_and(|f| f.accepted()) {
                     last_accepted = Instant::now();
@@ -376,264 +424,9 @@ pub fn run(a: &LiveArgs) -> Result<ExitCode, CliError> {
         }
     }
     let errors = log.as_ref().map_or(0, DiveLog::errors);
-    let summary = s.summary();
-    let text = match format {
-        LiveFormat::Json => {
-            let mut v = serde_json::to_value(&summary).unwrap_or_default();
-            if let Some(m) = v.as_object_mut() {
-                m.insert("dropped_lines".into(), feed.dropped().into());
-                m.insert("record_write_errors".into(), errors.into());
-                if let Some(n) = &nmea {
-                    m.insert("nmea_sent".into(), n.sent().into());
-                    m.insert("nmea_send_errors".into(), n.errors().into());
-                }
-            }
-            v.to_string()
-        }
-        _ => summary_text(&summary, feed.dropped(), errors) + &nmea_text(nmea.as_ref()),
-    };
+    let text = summary_out(format, &s, feed.dropped(), errors, nmea.as_ref());
     let _ = writeln!(out, "{text}").and_then(|()| out.flush());
     Ok(ExitCode::from(EXIT_OK))
-}
-
-use crate::format::{hms, since_drop};
-use crate::live::position;
-
-/// One readable line per fix (`--format text`).
-pub fn text_line(s: &Session, r: &Report) -> String {
-    let mut line = String::new();
-    let fix = r.fix.as_ref();
-    let origin = s.origin_of(&r.beacon);
-    let dm = |e: Option<f64>, n: Option<f64>| {
-        position::dm(origin, position::pair(e, n)).map_or_else(String::new, |p| format!(" {p}"))
-    };
-    line.push_str(
-        &fix.and_then(|f| f.utc_s)
-            .map_or_else(|| "--:--:--".into(), |u| format_utc(u)[..8].to_string()),
-    );
-    if let Some(t) = fix.and_then(|f| f.t_s) {
-        line.push_str(&format!(" {}", since_drop(t)));
-    }
-    if !r.beacon.is_empty() {
-        line.push_str(&format!(" {}", r.beacon));
-    }
-    if let Some(f) = fix {
-        line.push_str(&format!(" {:7.1} m", f.depth_m));
-        if let (Some(e), Some(n)) = (f.east_m, f.north_m) {
-            line.push_str(&format!("  E {e:6.0} N {n:6.0}"));
-        }
-        line.push_str(&dm(f.east_m, f.north_m));
-    }
-    if let Some((_, why)) = &r.rejected {
-        if r.before_drop {
-            line.push_str(&format!("  · {why}"));
-        } else {
-            line.push_str(&format!("  ✗ rejected: {why}"));
-        }
-        return line;
-    }
-    line.push_str(&format!("  {}", r.state.word()));
-    let e = &r.estimate;
-    if let Some(eta) = e.eta_s {
-        let now = fix.and_then(|f| f.t_s).unwrap_or(0.0);
-        let down = matches!(
-            r.state,
-            State::Landed | State::Releasing | State::Ascending | State::Surfaced
-        );
-        let at = when(s, eta);
-        if down {
-            line.push_str(&format!("  landed {at}"));
-        } else if eta >= now {
-            line.push_str(&format!("  ETA {at} in {}", hms(eta - now)));
-        } else {
-            line.push_str(&format!("  ETA {at} overdue by {}", hms(now - eta)));
-        }
-        line.push_str(&band(s, e.eta_p5_s, e.eta_p95_s));
-    }
-    if let (Some(d), Some(sd)) = (e.drag_scale, e.drag_scale_sd) {
-        let mark = if e.fitted { "" } else { " (mission)" };
-        line.push_str(&format!("  drag {d:.3}±{sd:.4}{mark}"));
-    }
-    if let (Some(le), Some(ln)) = (e.landing_east_m, e.landing_north_m) {
-        line.push_str(&format!("  lands E {le:.0} N {ln:.0}"));
-        if let Some(el) = e.ellipse {
-            line.push_str(&format!(" ±{:.0} m", el.semi_major_m));
-        }
-        line.push_str(&dm(e.landing_east_m, e.landing_north_m));
-    }
-    if let Some(t0) = e.liftoff_t_s {
-        line.push_str(&format!("  lift-off T+{}", hms(t0)));
-    } else if let Some(cmd) = e.release_cmd_t_s {
-        line.push_str(&format!("  release sent T+{}", hms(cmd)));
-    }
-    if let Some(up) = e.eta_surface_s {
-        let clock = when(s, up);
-        let word = if r.state == State::Surfaced {
-            "surfaced"
-        } else {
-            "surfaces"
-        };
-        line.push_str(&format!("  {word} {clock}"));
-        line.push_str(&band(s, e.eta_surface_p5_s, e.eta_surface_p95_s));
-        if let (Some(se), Some(sn)) = (e.surface_east_m, e.surface_north_m) {
-            line.push_str(&format!(" at E {se:.0} N {sn:.0}"));
-        }
-        line.push_str(&dm(e.surface_east_m, e.surface_north_m));
-    }
-    if let Some(k) = e.ascent_scale {
-        line.push_str(&format!("  ascent ×{k:.2}"));
-    }
-    for alarm in &r.alarms {
-        line.push_str(&format!("  {}", alarm.describe()));
-    }
-    line
-}
-
-/// A time since the drop as the text shows it: UTC `HH:MM:SS` when the feed has UTC times,
-/// else `T+H:MM:SS`.
-fn when(s: &Session, t_s: f64) -> String {
-    s.utc_of(t_s)
-        .map_or_else(|| since_drop(t_s), |u| format_utc(u)[..8].to_string())
-}
-
-/// A p5-p95 band in the same time base as the time it follows ([`when`]); empty when there is
-/// no band.
-fn band(s: &Session, p5: Option<f64>, p95: Option<f64>) -> String {
-    match (p5, p95) {
-        (Some(p5), Some(p95)) if p95 > p5 => format!(" (p5-p95 {}-{})", when(s, p5), when(s, p95)),
-        _ => String::new(),
-    }
-}
-
-/// The NMEA-out line of the summary: what was sent where, and the failures.
-fn nmea_text(nmea: Option<&NmeaUdp>) -> String {
-    let Some(n) = nmea else {
-        return String::new();
-    };
-    let mut line = format!("\n  NMEA out: {} sentences to {}", n.sent(), n.describe());
-    if n.errors() > 0 {
-        line.push_str(&format!(
-            "\n  {} NMEA sends failed (last: {})",
-            n.errors(),
-            n.last_error().unwrap_or("?")
-        ));
-    }
-    line
-}
-
-/// The end-of-input summary in words.
-fn summary_text(s: &session::Summary, dropped: u64, errors: u64) -> String {
-    let c = &s.counts;
-    let mut out = format!(
-        "summary: {} lines, {} fixes ({} accepted, {} rejected, {} before the drop), {} ship sentences",
-        c.lines, c.fixes, c.accepted, c.rejected, c.waiting, c.ship_sentences
-    );
-    let list = |m: &std::collections::BTreeMap<&str, u64>| {
-        m.iter()
-            .map(|(k, v)| format!("{k} {v}"))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    if !c.rejected_by.is_empty() {
-        out.push_str(&format!("\n  rejected: {}", list(&c.rejected_by)));
-    }
-    if !c.skipped.is_empty() {
-        out.push_str(&format!("\n  skipped lines: {}", list(&c.skipped)));
-    }
-    out.push_str(&format!("\n  state: {}", s.state.word()));
-    if let Some(td) = &s.touchdown {
-        out.push_str(&format!(
-            "\n  touchdown T+{} at {:.0} m, {:.3} m/s, subsidence {:.1} mm (Eq. 12)",
-            hms(td.t_s),
-            td.depth_m,
-            td.velocity_m_s,
-            td.subsidence_mm
-        ));
-        if let (Some(e), Some(n)) = (td.east_m, td.north_m) {
-            out.push_str(&format!(", E {e:.0} N {n:.0} m of the drop point"));
-        }
-    } else if let Some(eta) = s.eta_s {
-        out.push_str(&format!("\n  predicted landing {}", since_drop(eta)));
-    }
-    if let Some(t0) = s.liftoff_t_s {
-        out.push_str(&format!("\n  lift-off {}", since_drop(t0)));
-        if let Some(k) = s.ascent_scale {
-            out.push_str(&format!(", ascent ×{k:.3} the planned speed"));
-        }
-    } else if let Some(cmd) = s.release_cmd_t_s {
-        out.push_str(&format!(
-            "\n  release sent {}, no lift-off seen",
-            since_drop(cmd)
-        ));
-    }
-    if let Some(up) = s.eta_surface_s {
-        let word = if s.state == State::Surfaced {
-            "surfaced"
-        } else {
-            "predicted surfacing"
-        };
-        out.push_str(&format!("\n  {word} {}", since_drop(up)));
-        if let (Some(e), Some(n)) = (s.surface_east_m, s.surface_north_m) {
-            out.push_str(&format!(", E {e:.0} N {n:.0} m of the drop point"));
-        }
-    }
-    let surfaced = s.state == State::Surfaced;
-    out.push_str(&position::summary_text(
-        &s.position,
-        s.touchdown.is_some(),
-        surfaced,
-    ));
-    if s.beacons.len() > 1 {
-        let list: Vec<String> = s
-            .beacons
-            .iter()
-            .map(|b| {
-                let role = match b.role {
-                    session::Role::Lander => "the lander",
-                    session::Role::Other => "position only",
-                };
-                format!(
-                    "{} {} fixes ({} accepted, {}, {role})",
-                    b.beacon,
-                    b.fixes,
-                    b.accepted,
-                    b.state.word()
-                )
-            })
-            .collect();
-        out.push_str(&format!("\n  beacons: {}", list.join("; ")));
-        if let Some(why) = &s.lander_why {
-            out.push_str(&format!("\n  lander: {why}"));
-        }
-    }
-    if !s.alarms.is_empty() {
-        out.push_str(&format!("\n  alarms: {}", s.alarms.join(", ")));
-    }
-    if let Some(d) = s.drag_scale {
-        out.push_str(&format!(
-            "\n  drag scale {d:.4} (live fit){}",
-            s.calibrate_drag_scale.map_or(String::new(), |c| format!(
-                ", {c} (lander calibrate on the accepted fixes)"
-            ))
-        ));
-    }
-    if let Some(why) = &s.release_refused {
-        out.push_str(&format!("\n  release command not used: {why}"));
-    }
-    if let Some(why) = &s.calibrate_refused {
-        out.push_str(&format!("\n  calibration refused: {why}"));
-    }
-    if dropped > 0 {
-        out.push_str(&format!(
-            "\n  {dropped} lines dropped (the feed outran the display)"
-        ));
-    }
-    if errors > 0 {
-        out.push_str(&format!(
-            "\n  {errors} recording writes failed (disk full?)"
-        ));
-    }
-    out
 }
 
 /// Runs `lander import-track`.
