@@ -30,7 +30,8 @@ pub struct LiveSpec {
     /// from the drop point, m (1–100 000). Absent: no such alarm.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub landing_radius_m: Option<f64>,
-    /// The lander's beacon (transponder) id; absent: the first beacon heard.
+    /// The lander's beacon (transponder) id; absent: the one whose fixes descend like the
+    /// mission's model.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub beacon: Option<String>,
     /// Raise `not-rising` when the lander has not left the seabed this long after the release

@@ -149,7 +149,7 @@ pub struct LiveArgs {
     #[arg(long, value_name = "HH:MM:SS")]
     pub release_at: Option<String>,
     /// The lander's beacon (transponder) id, e.g. B01 or RNG12.00 for a deck box's release on
-    /// 12 kHz. Default: `[live] beacon`, else the first beacon heard.
+    /// 12 kHz. Default: `[live] beacon`, else the beacon that descends like the mission.
     #[arg(long, value_name = "ID")]
     pub beacon: Option<String>,
     /// Record every raw line and every accepted fix (a dive log) in this folder; an existing
