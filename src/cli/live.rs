@@ -12,6 +12,7 @@ use clap::{ArgGroup, Args, ValueEnum};
 use super::args::DesignArgs;
 use super::{CliError, EXIT_OK};
 use crate::live::estimate::State;
+use crate::live::nmea_udp::NmeaUdp;
 use crate::live::record::Recording;
 use crate::live::sentence::OperatorEvent;
 use crate::live::session::{self, Report, Session, format_utc, parse_drop_time};
@@ -153,6 +154,11 @@ pub struct LiveArgs {
     /// No colours in the live view (also with a non-empty NO_COLOR).
     #[arg(long)]
     pub no_color: bool,
+    /// Send the lander, its predicted landing point and its predicted surfacing point to a
+    /// chart plotter as NMEA 0183 (`TLL` targets 1-3, a `WPL` waypoint `LANDER UP`), by UDP to
+    /// HOST:PORT; may be given up to 16 times.
+    #[arg(long, value_name = "HOST:PORT")]
+    pub nmea_out: Vec<String>,
 }
 
 /// Arguments of `import-track`.
@@ -204,6 +210,40 @@ fn header(s: &Session, what: &str) -> Vec<String> {
     ]
 }
 
+/// The raw log, the dive log with its write-error count, and a second handle on the raw log for
+/// the operator's events, when `--record DIR` is given; the command line's drop and release go
+/// in the raw log first, so every follower of the recording sees them.
+type Opened = (
+    Option<crate::live::record::LineFile>,
+    Option<(
+        crate::live::record::LineFile,
+        std::sync::Arc<std::sync::atomic::AtomicU64>,
+    )>,
+    Option<crate::live::record::LineFile>,
+);
+
+fn open_recording(a: &LiveArgs, s: &Session, release: Option<f64>) -> Result<Opened, CliError> {
+    Ok(match &a.record {
+        Some(dir) => {
+            let mut r =
+                Recording::open(dir, a.append, &header(s, "live")).map_err(CliError::Usage)?;
+            // What the operator said on the command line goes in the raw log first, so every
+            // follower of the recording sees it.
+            let drop = a.drop_time.as_deref().map(parse_drop_time).transpose();
+            if let Ok(Some(t)) = drop {
+                r.raw.write_line(OperatorEvent::Drop(t).line().as_bytes());
+            }
+            if let Some(t) = release {
+                r.raw
+                    .write_line(OperatorEvent::Release(t).line().as_bytes());
+            }
+            let events = r.raw.try_clone().map_err(CliError::Usage)?;
+            (Some(r.raw), Some((r.log, r.errors)), Some(events))
+        }
+        None => (None, None, None),
+    })
+}
+
 /// Runs `lander live`.
 pub fn run(a: &LiveArgs) -> Result<ExitCode, CliError> {
     let spec = a.source.spec()?;
@@ -227,31 +267,17 @@ pub fn run(a: &LiveArgs) -> Result<ExitCode, CliError> {
     if let Some(t) = release {
         s.release_at(t);
     }
-    let (raw, mut log, mut events) = match &a.record {
-        Some(dir) => {
-            let mut r =
-                Recording::open(dir, a.append, &header(&s, "live")).map_err(CliError::Usage)?;
-            // What the operator said on the command line goes in the raw log first, so every
-            // follower of the recording sees it.
-            let drop = a.drop_time.as_deref().map(parse_drop_time).transpose();
-            if let Ok(Some(t)) = drop {
-                r.raw.write_line(OperatorEvent::Drop(t).line().as_bytes());
-            }
-            if let Some(t) = release {
-                r.raw
-                    .write_line(OperatorEvent::Release(t).line().as_bytes());
-            }
-            let events = r.raw.try_clone().map_err(CliError::Usage)?;
-            (Some(r.raw), Some((r.log, r.errors)), Some(events))
-        }
-        None => (None, None, None),
-    };
+    let (raw, mut log, mut events) = open_recording(a, &s, release)?;
+    let mut nmea = (!a.nmea_out.is_empty())
+        .then(|| NmeaUdp::open(&a.nmea_out))
+        .transpose()
+        .map_err(CliError::Usage)?;
     let feed = source::start_all(&spec, raw).map_err(CliError::Usage)?;
     let format = match a.format {
         LiveFormat::Tui if std::io::stdout().is_terminal() => {
             let color =
                 super::tui::colors_allowed(a.no_color, std::env::var_os("NO_COLOR").as_deref());
-            return crate::tui::live::run(s, feed, &spec, log, events.take(), color)
+            return crate::tui::live::run(s, feed, &spec, log, events.take(), color, nmea)
                 .map(|()| ExitCode::from(EXIT_OK))
                 .map_err(|e| CliError::Output(format!("live view: {e}")));
         }
@@ -306,6 +332,9 @@ pub fn run(a: &LiveArgs) -> Result<ExitCode, CliError> {
                 let Some(report) = s.line(&bytes) else {
                     continue;
                 };
+                if let Some(n) = nmea.as_mut() {
+                    n.report(&s, &report);
+                }
                 if let (Some(f), Some((log, _))) = (report.fix.as_ref(), log.as_mut())
                     && f.accepted()
                     && s.beacon() == Some(report.beacon.as_str())
@@ -341,21 +370,30 @@ pub fn run(a: &LiveArgs) -> Result<ExitCode, CliError> {
             if let Some(m) = v.as_object_mut() {
                 m.insert("dropped_lines".into(), feed.dropped().into());
                 m.insert("record_write_errors".into(), errors.into());
+                if let Some(n) = &nmea {
+                    m.insert("nmea_sent".into(), n.sent().into());
+                    m.insert("nmea_send_errors".into(), n.errors().into());
+                }
             }
             v.to_string()
         }
-        _ => summary_text(&summary, feed.dropped(), errors),
+        _ => summary_text(&summary, feed.dropped(), errors) + &nmea_text(nmea.as_ref()),
     };
     let _ = writeln!(out, "{text}").and_then(|()| out.flush());
     Ok(ExitCode::from(EXIT_OK))
 }
 
 use crate::format::{hms, since_drop};
+use crate::live::position;
 
 /// One readable line per fix (`--format text`).
 pub fn text_line(s: &Session, r: &Report) -> String {
     let mut line = String::new();
     let fix = r.fix.as_ref();
+    let origin = s.origin_of(&r.beacon);
+    let dm = |e: Option<f64>, n: Option<f64>| {
+        position::dm(origin, position::pair(e, n)).map_or_else(String::new, |p| format!(" {p}"))
+    };
     line.push_str(
         &fix.and_then(|f| f.utc_s)
             .map_or_else(|| "--:--:--".into(), |u| format_utc(u)[..8].to_string()),
@@ -371,6 +409,7 @@ pub fn text_line(s: &Session, r: &Report) -> String {
         if let (Some(e), Some(n)) = (f.east_m, f.north_m) {
             line.push_str(&format!("  E {e:6.0} N {n:6.0}"));
         }
+        line.push_str(&dm(f.east_m, f.north_m));
     }
     if let Some((_, why)) = &r.rejected {
         if r.before_drop {
@@ -410,6 +449,7 @@ pub fn text_line(s: &Session, r: &Report) -> String {
         if let Some(el) = e.ellipse {
             line.push_str(&format!(" ±{:.0} m", el.semi_major_m));
         }
+        line.push_str(&dm(e.landing_east_m, e.landing_north_m));
     }
     if let Some(t0) = e.liftoff_t_s {
         line.push_str(&format!("  lift-off T+{}", hms(t0)));
@@ -435,12 +475,29 @@ pub fn text_line(s: &Session, r: &Report) -> String {
         if let (Some(se), Some(sn)) = (e.surface_east_m, e.surface_north_m) {
             line.push_str(&format!(" at E {se:.0} N {sn:.0}"));
         }
+        line.push_str(&dm(e.surface_east_m, e.surface_north_m));
     }
     if let Some(k) = e.ascent_scale {
         line.push_str(&format!("  ascent ×{k:.2}"));
     }
     for alarm in &r.alarms {
         line.push_str(&format!("  {}", alarm.describe()));
+    }
+    line
+}
+
+/// The NMEA-out line of the summary: what was sent where, and the failures.
+fn nmea_text(nmea: Option<&NmeaUdp>) -> String {
+    let Some(n) = nmea else {
+        return String::new();
+    };
+    let mut line = format!("\n  NMEA out: {} sentences to {}", n.sent(), n.describe());
+    if n.errors() > 0 {
+        line.push_str(&format!(
+            "\n  {} NMEA sends failed (last: {})",
+            n.errors(),
+            n.last_error().unwrap_or("?")
+        ));
     }
     line
 }
@@ -501,6 +558,12 @@ fn summary_text(s: &session::Summary, dropped: u64, errors: u64) -> String {
             out.push_str(&format!(", E {e:.0} N {n:.0} m of the drop point"));
         }
     }
+    let surfaced = s.state == State::Surfaced;
+    out.push_str(&position::summary_text(
+        &s.position,
+        s.touchdown.is_some(),
+        surfaced,
+    ));
     if s.beacons.len() > 1 {
         let list: Vec<String> = s
             .beacons

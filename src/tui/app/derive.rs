@@ -2,6 +2,7 @@
 //! ([`App::recompute`]) from the mission's design and depth, the model in use, the dive logs,
 //! the Pareto set and the map's resolution.
 
+use super::figures::{Caches, Figures};
 use super::state::{
     App, BodyView, Coefficients, Derived, DesignMap, MapQuantity, ModelChoice, ParetoSet, Screen,
     Series, trim_number,
@@ -10,15 +11,6 @@ use crate::divelog::DiveLog;
 use crate::mission::{Design, Mission};
 use crate::optimize::ParetoPoint;
 use crate::physics;
-
-/// Points wanted in the descent series (the sample interval is chosen to give about this many).
-pub const SERIES_POINTS: f64 = 300.0;
-/// Monte Carlo samples per keystroke (the band and the failure probabilities), when the
-/// mission declares uncertainties. The pre-dive sheet uses
-/// [`SHEET_SAMPLES`](super::SHEET_SAMPLES).
-pub const KEYSTROKE_SAMPLES: usize = 500;
-/// Seed of every Monte Carlo the planner runs (as `lander report`'s default).
-pub const MONTE_CARLO_SEED: u64 = 1;
 
 impl DesignMap {
     /// Sweeps `mission` (its design's sphere count, the site depth) over its search space's
@@ -154,7 +146,7 @@ impl App {
             )
         };
         self.derived = Self::derive(
-            &self.model_mission,
+            (&self.model_mission, &mut self.caches),
             &self.logs,
             self.pareto.as_ref(),
             self.saved,
@@ -221,9 +213,10 @@ impl App {
     }
 
     /// Everything shown, from `mission` (the file's mission with the chosen model's
-    /// coefficients).
+    /// coefficients); the per-design figures come from `caches` when this design was seen
+    /// under this model before.
     pub(super) fn derive(
-        mission: &Mission,
+        (mission, caches): (&Mission, &mut Caches),
         logs: &[DiveLog],
         pareto: Option<&ParetoSet>,
         saved: (Design, f64),
@@ -237,67 +230,24 @@ impl App {
     ) -> Derived {
         let design = mission.design;
         let depth_m = mission.site.depth_m;
-        let physics_model = physics::Model::new(mission);
-        let assessment = physics::assess(&physics_model, &design, depth_m);
-        let expected_s = assessment
-            .steady
-            .descent_time_h
-            .map_or(mission.simulation.max_time_h * 3600.0, |h| h * 3600.0);
-        let sample_interval_s = (expected_s / SERIES_POINTS).max(1e-3);
-        let descent = physics::simulate(&physics_model, &design, depth_m, sample_interval_s);
-
-        let depth_series: Vec<(f64, f64)> = descent
-            .samples
-            .iter()
-            .map(|s| (s.t_s / 60.0, -s.depth_m))
-            .collect();
-        let mut velocity_series: Vec<(f64, f64)> = descent
-            .samples
-            .iter()
-            .map(|s| (s.t_s / 60.0, s.velocity_m_s))
-            .collect();
-        // On the seabed the lander stands still: the curve drops to zero at the landing and
-        // goes no further.
-        if let Some(t_s) = descent.outcome.landing_time_s() {
-            velocity_series.retain(|p| p.0 <= t_s / 60.0);
-            velocity_series.push((t_s / 60.0, 0.0));
-        }
+        let Figures {
+            assessment,
+            sample_interval_s,
+            descent,
+            depth_series,
+            velocity_series,
+            plan,
+            monte_carlo,
+            band,
+        } = caches.figures(mission).clone();
         let (log_depth, log_velocity) = log_series(logs);
-        let plan = crate::plan::plan(&physics_model, &design, depth_m, None);
         let calibrated = log_miss
             .as_ref()
-            .and_then(|m| crate::calibrate::miss::beside(m, &design, depth_m, sample_interval_s));
+            .and_then(|m| caches.calibrated(m, &design, depth_m, sample_interval_s));
         // The logged dive is the log's own where its `# dive:` line says so.
         let logged = log_miss
             .as_ref()
             .map_or(logged, |m| (m.log_design, m.log_depth_m));
-        let monte_carlo = (!mission.uncertainty.is_zero()).then(|| {
-            crate::montecarlo::run(
-                &physics_model,
-                &design,
-                depth_m,
-                &crate::montecarlo::Options {
-                    samples: KEYSTROKE_SAMPLES,
-                    seed: MONTE_CARLO_SEED,
-                    threads: 0,
-                },
-            )
-            .map_err(|e| e.to_string())
-        });
-        let band = match &monte_carlo {
-            Some(Ok(mc)) => mc
-                .band
-                .iter()
-                .filter(|b| b.time_s.p95.is_finite())
-                .map(|b| {
-                    (
-                        (b.time_s.p5 / 60.0, -b.depth_m),
-                        (b.time_s.p95 / 60.0, -b.depth_m),
-                    )
-                })
-                .unzip(),
-            _ => (Vec::new(), Vec::new()),
-        };
         let t_end = depth_series
             .iter()
             .chain(&log_depth)

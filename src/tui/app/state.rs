@@ -8,6 +8,7 @@ use crate::mission::load::Source;
 use crate::mission::{Design, Mission};
 use crate::optimize::ParetoPoint;
 use crate::physics::{Assessment, Descent};
+pub use crate::tui::action::Step;
 use crate::tui::keys::Scope;
 
 /// One of the four values in the design pane.
@@ -90,17 +91,6 @@ impl Field {
             Field::Plate => Field::Ballast,
         }
     }
-}
-
-/// The size of an adjustment.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Step {
-    /// A tenth of a step.
-    Fine,
-    /// One step.
-    Normal,
-    /// Ten steps.
-    Coarse,
 }
 
 /// Which pane has the focus.
@@ -332,8 +322,7 @@ pub struct ParetoSet {
     pub model: ModelChoice,
 }
 
-/// Chart points: (t min, value).
-pub type Series = Vec<(f64, f64)>;
+pub use super::figures::Series;
 
 /// The terminal's size as the view measures it (`view::screen`): the state takes it as input
 /// and never asks the view, so data flows one way.
@@ -418,6 +407,8 @@ pub struct App {
     pub derived: Derived,
     /// The cruise's stations (`--stations`), each with the design planned for it.
     pub stations: Vec<StationEntry>,
+    /// What [`App::recompute`] keeps between keystrokes, keyed by what it depends on.
+    pub caches: super::figures::Caches,
 }
 
 /// Formats `v` with at least `min` and at most `max` decimals, dropping trailing zeros beyond
@@ -454,8 +445,9 @@ impl App {
             Err(e) => (Vec::new(), Some(e)),
         };
         let saved = (mission.design, mission.site.depth_m);
+        let mut caches = super::figures::Caches::default();
         let derived = Self::derive(
-            &mission,
+            (&mission, &mut caches),
             &logs,
             None,
             saved,
@@ -495,6 +487,7 @@ impl App {
             save_failing_armed: false,
             derived,
             stations: Vec::new(),
+            caches,
         }
     }
 
