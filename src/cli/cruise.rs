@@ -6,7 +6,6 @@ use std::process::ExitCode;
 
 use clap::Args;
 
-use super::args::Format;
 use super::{CliError, EXIT_CHECK_FAILED, EXIT_OK};
 use crate::deck::{self, cruise, render, stations};
 use crate::mission;
@@ -24,11 +23,14 @@ pub struct CruiseArgs {
     /// missions/western-pacific-2021-deck.toml.
     #[arg(value_name = "MISSION")]
     pub mission: Option<PathBuf>,
-    /// Output format of the table.
-    #[arg(long, value_enum, default_value_t = Format::Text)]
-    pub format: Format,
+    /// Output format: the table (text, json, csv), or the route for a chart plotter (gpx: GPX
+    /// 1.1 with the drop points as a route and the stations and surfacing points as waypoints)
+    /// or for Google Earth (kml).
+    #[arg(long, value_enum, default_value_t = CruiseFormat::Text)]
+    pub format: CruiseFormat,
     /// Also write one printable HTML: a summary page with the timeline, then each station's
-    /// pre-dive sheet (written whole or not at all).
+    /// pre-dive sheet. With --format gpx or kml: write the GPX or KML there instead, and the
+    /// text table to standard output. Written whole or not at all.
     #[arg(long, value_name = "cruise.html")]
     pub out: Option<PathBuf>,
     /// Replace an output file even if it is read-only.
@@ -58,6 +60,23 @@ pub struct CruiseArgs {
     /// and the rest planned with what they teach.
     #[arg(long, value_name = "DIR")]
     pub dives: Option<PathBuf>,
+}
+
+/// The values of `--format`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum CruiseFormat {
+    /// A readable summary for a person.
+    Text,
+    /// One JSON document.
+    Json,
+    /// CSV with a header row, one station a row.
+    Csv,
+    /// GPX 1.1 for a chart plotter: the drop points as a route, stations and surfacing points
+    /// as waypoints.
+    Gpx,
+    /// KML for Google Earth: placemarks of the stations, drop and surfacing points, the route
+    /// as a line.
+    Kml,
 }
 
 /// The values of `--order`.
@@ -156,6 +175,53 @@ pub fn run(args: &CruiseArgs) -> Result<ExitCode, CliError> {
         threads: 0,
         start_unix_s,
     };
+    let plan = plan_routed(args, &m, &list, &dives, &options, (&file, &mission_file))?;
+    let inventory = m.inventory.clone().unwrap_or(deck::inventory::Inventory {
+        spheres: 0,
+        weights: Vec::new(),
+        plates: Vec::new(),
+        weights_recovered: false,
+    });
+    let output = |e: &dyn std::fmt::Display| CliError::Output(e.to_string());
+    let chart = match args.format {
+        CruiseFormat::Gpx => Some(render::gpx(&plan).map_err(|e| output(&e))?),
+        CruiseFormat::Kml => Some(render::kml(&plan).map_err(|e| output(&e))?),
+        _ => None,
+    };
+    let text = match args.format {
+        CruiseFormat::Json => cruise::json::to_json(&plan).map_err(|e| output(&e))?,
+        CruiseFormat::Csv => render::csv(&plan).map_err(|e| output(&e))?,
+        CruiseFormat::Gpx | CruiseFormat::Kml if args.out.is_none() => {
+            chart.clone().unwrap_or_default()
+        }
+        _ => render::text(&plan, &inventory),
+    };
+    let to_stderr = match (&args.out, chart) {
+        (Some(out), Some(doc)) => {
+            super::output::write_out("--out", out, doc.as_bytes(), args.force)?
+        }
+        (Some(out), None) => write_html(args, out, &m, &mission_file, &plan)?,
+        (None, _) => false,
+    };
+    super::output::summary(&text, to_stderr);
+    // Like `check`: 1 when a station has no design or its design fails a check.
+    Ok(ExitCode::from(if plan.all_planned {
+        EXIT_OK
+    } else {
+        EXIT_CHECK_FAILED
+    }))
+}
+
+/// Plans the cruise in the order `--order` and from `--from` asks (`names`: the station
+/// list's and the mission's names for the errors).
+fn plan_routed(
+    args: &CruiseArgs,
+    m: &mission::Mission,
+    list: &[stations::Station],
+    dives: &[Option<crate::divelog::DiveLog>],
+    options: &cruise::Options,
+    (file, mission_file): (&str, &str),
+) -> Result<cruise::Cruise, CliError> {
     let route = cruise::Route {
         order: match args.order {
             OrderArg::File => cruise::Order::File,
@@ -168,38 +234,13 @@ pub fn run(args: &CruiseArgs) -> Result<ExitCode, CliError> {
             None => None,
         },
     };
-    let plan =
-        cruise::plan_cruise_routed(&m, &list, &dives, &options, &route).map_err(|e| match e {
-            cruise::CruiseError::Mission(why) => CliError::Usage(format!("{mission_file}: {why}")),
-            cruise::CruiseError::Route(why) => CliError::Usage(format!("{file}: {why}")),
-            station @ cruise::CruiseError::Station { .. } => {
-                CliError::Usage(format!("{file}:{station}"))
-            }
-        })?;
-    let inventory = m.inventory.clone().unwrap_or(deck::inventory::Inventory {
-        spheres: 0,
-        weights: Vec::new(),
-        plates: Vec::new(),
-        weights_recovered: false,
-    });
-    let text = match args.format {
-        Format::Text => render::text(&plan, &inventory),
-        Format::Json => {
-            cruise::json::to_json(&plan).map_err(|e| CliError::Output(e.to_string()))?
+    cruise::plan_cruise_routed(m, list, dives, options, &route).map_err(|e| match e {
+        cruise::CruiseError::Mission(why) => CliError::Usage(format!("{mission_file}: {why}")),
+        cruise::CruiseError::Route(why) => CliError::Usage(format!("{file}: {why}")),
+        station @ cruise::CruiseError::Station { .. } => {
+            CliError::Usage(format!("{file}:{station}"))
         }
-        Format::Csv => render::csv(&plan).map_err(|e| CliError::Output(e.to_string()))?,
-    };
-    let to_stderr = match &args.out {
-        Some(out) => write_html(args, out, &m, &mission_file, &plan)?,
-        None => false,
-    };
-    super::output::summary(&text, to_stderr);
-    // Like `check`: 1 when a station has no design or its design fails a check.
-    Ok(ExitCode::from(if plan.all_planned {
-        EXIT_OK
-    } else {
-        EXIT_CHECK_FAILED
-    }))
+    })
 }
 
 /// Writes the cruise's printable HTML to `out`: the summary page, then each planned station's

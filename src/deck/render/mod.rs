@@ -1,10 +1,12 @@
-//! The cruise plan as text, CSV, JSON and one printable HTML (a pre-dive sheet per station and
-//! a summary page with the timeline). Pure: values in, text out.
+//! The cruise plan as text, CSV, JSON, GPX and KML for the chart, and one printable HTML (a
+//! pre-dive sheet per station and a summary page with the timeline). Pure: values in, text out.
 
+mod chart;
 mod html;
 
 use std::fmt::Write as _;
 
+pub use chart::{ChartError, gpx, kml};
 pub use html::{html, timeline_svg};
 
 use super::cruise::{Cruise, StationPlan};
