@@ -18,13 +18,15 @@ pub fn timeline_svg(c: &Cruise) -> String {
         .max(1.0);
     let row = 22.0;
     let (left, width) = (140.0, 600.0);
-    let height = row * c.stations.len() as f64 + 40.0;
+    let bottom = 10.0 + row * c.stations.len() as f64;
+    let height = bottom + 58.0;
     let x = |t: f64| left + width * t / total;
     let mut svg = format!(
         "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{:.0}\" height=\"{height:.0}\" \
          font-family=\"sans-serif\" font-size=\"11\">\n",
         left + width + 20.0
     );
+    hour_ticks(&mut svg, total, (left, width), bottom);
     for (i, s) in c.stations.iter().enumerate() {
         let y = 10.0 + row * i as f64;
         let _ = writeln!(
@@ -85,14 +87,75 @@ pub fn timeline_svg(c: &Cruise) -> String {
             );
         }
     }
-    let y = 10.0 + row * c.stations.len() as f64 + 14.0;
-    let _ = writeln!(
-        svg,
-        "<text x=\"{left}\" y=\"{y:.1}\">0 h</text><text x=\"{:.1}\" y=\"{y:.1}\" text-anchor=\"end\">{total:.1} h</text>",
-        left + width
-    );
+    legend(&mut svg, 4.0, bottom + 46.0);
     svg.push_str("</svg>");
     svg
+}
+
+/// The colours of the timeline's parts and what each means, in the legend's order.
+const PARTS: [(&str, &str); 5] = [
+    ("#cccccc", "steaming"),
+    ("#44aa99", "deployment, recovery"),
+    ("#4477aa", "descent"),
+    ("#999999", "bottom"),
+    ("#ee7733", "ascent"),
+];
+
+/// Hours between the timeline's ticks: the first of 1, 2, 3, 6, 12 h, then whole multiples of a
+/// day, that keeps the axis to at most 12 ticks over `total_h`.
+pub(super) fn tick_step_h(total_h: f64) -> f64 {
+    for step in [1.0, 2.0, 3.0, 6.0, 12.0, 24.0, 48.0] {
+        if total_h / step <= 12.0 {
+            return step;
+        }
+    }
+    (total_h / 12.0 / 24.0).ceil() * 24.0
+}
+
+/// Writes the hour ticks under the bars, with a faint line up through them and the hours from
+/// the start (`left`, `width`: the plot's x and width in px; `bottom`: the bars' foot, px).
+fn hour_ticks(svg: &mut String, total_h: f64, (left, width): (f64, f64), bottom: f64) {
+    let step = tick_step_h(total_h);
+    let _ = writeln!(
+        svg,
+        "<line x1=\"{left}\" y1=\"{bottom:.1}\" x2=\"{:.1}\" y2=\"{bottom:.1}\" stroke=\"#000\"/>",
+        left + width
+    );
+    let mut k = 0.0;
+    while k * step <= total_h + 1e-9 {
+        let t = k * step;
+        let xt = left + width * t / total_h;
+        let _ = writeln!(
+            svg,
+            "<line class=\"tick\" x1=\"{xt:.1}\" y1=\"6\" x2=\"{xt:.1}\" y2=\"{:.1}\" stroke=\"#ddd\"/>\
+             <line x1=\"{xt:.1}\" y1=\"{bottom:.1}\" x2=\"{xt:.1}\" y2=\"{:.1}\" stroke=\"#000\"/>\
+             <text x=\"{xt:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{t:.0} h</text>",
+            bottom,
+            bottom + 4.0,
+            bottom + 16.0
+        );
+        k += 1.0;
+    }
+    let _ = writeln!(
+        svg,
+        "<text x=\"{left}\" y=\"{:.1}\">hours from the start ({step:.0} h a tick)</text>",
+        bottom + 30.0
+    );
+}
+
+/// Writes the legend: a swatch and a word for each part of a bar, from `left` at height `y`.
+fn legend(svg: &mut String, left: f64, y: f64) {
+    let mut at = left;
+    for (colour, what) in PARTS {
+        let _ = writeln!(
+            svg,
+            "<g class=\"legend\"><rect x=\"{at:.1}\" y=\"{:.1}\" width=\"12\" height=\"12\" \
+             fill=\"{colour}\" stroke=\"#888\"/><text x=\"{:.1}\" y=\"{y:.1}\">{what}</text></g>",
+            y - 10.0,
+            at + 16.0
+        );
+        at += 16.0 + 6.2 * what.len() as f64 + 12.0;
+    }
 }
 
 /// One printable HTML: the cruise summary page (table and timeline), then `sheets` — each
