@@ -270,10 +270,8 @@ fn the_plan_is_a_gpx_route_that_parses_back() {
                 }
                 path.push(name);
             }
-            Event::Text(t) => {
-                if path.ends_with(&["rtept".to_string(), "name".to_string()]) {
-                    names.push(t.decode().unwrap().into_owned());
-                }
+            Event::Text(t) if path.ends_with(&["rtept".to_string(), "name".to_string()]) => {
+                names.push(t.decode().unwrap().into_owned());
             }
             Event::End(_) => {
                 path.pop();

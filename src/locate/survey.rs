@@ -286,7 +286,7 @@ fn sio_time_s(text: &str) -> Option<f64> {
         && (0.0..24.0).contains(&h)
         && (0.0..60.0).contains(&m)
         && (0.0..61.0).contains(&sec);
-    ok.then(|| (doy - 1.0) * 86_400.0 + h * 3600.0 + m * 60.0 + sec)
+    ok.then_some((doy - 1.0) * 86_400.0 + h * 3600.0 + m * 60.0 + sec)
 }
 
 /// Parses a survey in the WHOI layout (see [`Layout::Whoi`]).
