@@ -9,7 +9,8 @@
 //! │drag 0.556±0.0005 fit  ││    ⠉⠢⢄⡀                                      │
 //! │v 0.78 m/s  D 26.5 mm  │└──────────────────────────────────────────────┘
 //! │lands E 261 N 206 ±20 m│┌ Plan view (m east, north of the drop) ───────┐
-//! ├ Alarms ───────────────┤│ + drop • track █ landing ⠒ 95 % ellipse      │
+//! │16°57.713'N 134°50.546'E││ + drop • track █ landing ⠒ 95 % ellipse     │
+//! ├ Alarms ───────────────┤│                                              │
 //! │✓ none                 ││                                              │
 //! ├ Feed ─────────────────┤│                                              │
 //! │6.0 fixes/min  last 2 s││                                              │
@@ -26,6 +27,7 @@ use ratatui::widgets::{Axis, Block, Borders, Chart, Clear, Dataset, GraphType, P
 
 use super::{LiveView, Panes};
 use crate::live::estimate::State;
+use crate::live::position;
 use crate::live::session::format_utc;
 use crate::tui::theme::{FAIL_SYMBOL, PASS_SYMBOL, Theme};
 
@@ -137,11 +139,21 @@ fn header(frame: &mut Frame, area: Rect, app: &LiveView) {
     );
 }
 
+/// ` in 0:12:03` before a predicted time, ` overdue 0:00:18` once it has passed.
+fn in_or_overdue(eta_s: f64, now_s: f64) -> String {
+    if eta_s >= now_s {
+        format!(" in {}", hms(eta_s - now_s))
+    } else {
+        format!(" overdue {}", hms(now_s - eta_s))
+    }
+}
+
 fn side(frame: &mut Frame, area: Rect, app: &LiveView) {
     let theme = app.theme;
     let s = &app.session;
     let e = s.estimator().estimate();
     let now = s.estimator().last_fix_s().unwrap_or(0.0);
+    let origin = s.track().origin();
     let mut landing: Vec<Line> = Vec::new();
     let clock = |t: f64| {
         s.utc_of(t).map_or_else(
@@ -170,7 +182,7 @@ fn side(frame: &mut Frame, area: Rect, app: &LiveView) {
         landing.push(Line::from(vec![
             Span::styled("ETA ", theme.dim()),
             Span::styled(clock(eta), theme.title()),
-            Span::raw(format!(" in {}", hms(eta - now))),
+            Span::raw(in_or_overdue(eta, now)),
         ]));
         if let (Some(p5), Some(p95)) = (e.eta_p5_s, e.eta_p95_s) {
             let short = |t: f64| {
@@ -192,8 +204,18 @@ fn side(frame: &mut Frame, area: Rect, app: &LiveView) {
             .ellipse
             .map_or(String::new(), |el| format!(" ±{:.0}", el.semi_major_m));
         landing.push(Line::from(format!("lands E{le:.0} N{ln:.0}{r} m")));
+        if let Some(dm) = position::dm(origin, Some((le, ln))) {
+            landing.push(Line::styled(dm, theme.title()));
+        }
     }
     surfacing(&mut landing, app, &clock, now);
+    if !app.following_lander() {
+        // Another beacon (a CTD rosette's): its position only, no predictions.
+        landing = vec![Line::styled("position only", theme.warn())];
+        if let Some(l) = s.lander() {
+            landing.push(Line::styled(format!("the lander is {l}"), theme.dim()));
+        }
+    }
     let alarms = app.alarms();
     let mut alarm_lines: Vec<Line> = alarms
         .iter()
@@ -217,6 +239,12 @@ fn side(frame: &mut Frame, area: Rect, app: &LiveView) {
             format!("{} lines dropped", app.dropped),
             theme.warn(),
         ));
+    }
+    if let Some(n) = &app.nmea {
+        feed.push(match n.errors() {
+            0 => Line::from(format!("NMEA out {} sent", n.sent())),
+            e => Line::styled(format!("{FAIL_SYMBOL} NMEA {e} sends failed"), theme.fail()),
+        });
     }
     if app.record_errors > 0 {
         feed.push(Line::styled(
@@ -270,7 +298,7 @@ fn surfacing(lines: &mut Vec<Line>, app: &LiveView, clock: &dyn Fn(f64) -> Strin
         lines.push(Line::from(vec![
             Span::styled("up ", theme.dim()),
             Span::styled(clock(eta), theme.title()),
-            Span::raw(format!(" in {}", hms(eta - now))),
+            Span::raw(in_or_overdue(eta, now)),
         ]));
         if let (Some(p5), Some(p95)) = (e.eta_surface_p5_s, e.eta_surface_p95_s) {
             let short = |t: f64| {
@@ -288,6 +316,9 @@ fn surfacing(lines: &mut Vec<Line>, app: &LiveView, clock: &dyn Fn(f64) -> Strin
             .surface_ellipse
             .map_or(String::new(), |el| format!(" ±{:.0}", el.semi_major_m));
         lines.push(Line::from(format!("up at E{se:.0} N{sn:.0}{r} m")));
+        if let Some(dm) = position::dm(app.session.track().origin(), Some((se, sn))) {
+            lines.push(Line::styled(dm, theme.title()));
+        }
     }
 }
 
