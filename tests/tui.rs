@@ -1600,6 +1600,12 @@ fn a_design_whose_checks_pass_but_whose_dives_often_fail_is_at_risk_in_the_plann
     for l in screen.lines() {
         assert!(l.chars().count() <= 80, "{l}");
     }
+    // The depth chart's legend fits its pane whole, never cut from the left.
+    let legend = screen
+        .lines()
+        .find(|l| l.contains("p5–p95"))
+        .expect("the legend");
+    assert!(legend.contains("── model ⠒ p5–p95 • log"), "{legend}");
 }
 
 #[test]
