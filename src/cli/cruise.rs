@@ -262,13 +262,14 @@ fn write_html(
             s.name,
             render::dm(s.latitude_deg, s.longitude_deg)
         );
-        if let (Some(lat), Some(lon), Some(d)) =
-            (s.drop_latitude_deg, s.drop_longitude_deg, s.landing_drift_m)
-        {
-            station_mission.site.name.push_str(&format!(
-                " · drop at {} ({d:.0} m upstream)",
-                render::dm(lat, lon)
-            ));
+        if let (Some(lat), Some(lon)) = (s.drop_latitude_deg, s.drop_longitude_deg) {
+            let upstream = s
+                .landing_drift_m
+                .map_or(String::new(), |d| format!(" ({d:.0} m upstream)"));
+            station_mission
+                .site
+                .name
+                .push_str(&format!(" · drop at {}{upstream}", render::dm(lat, lon)));
             if let (Some(lat), Some(lon)) = (s.surface_latitude_deg, s.surface_longitude_deg) {
                 station_mission
                     .site

@@ -202,9 +202,20 @@ fn station_text(o: &mut String, i: usize, s: &StationPlan) {
             h(s.depart_at_h)
         );
     }
-    if let (Some(lat), Some(lon), Some(d)) =
-        (s.drop_latitude_deg, s.drop_longitude_deg, s.landing_drift_m)
-    {
+    if let (Some(lat), Some(lon), true) = (
+        s.drop_latitude_deg,
+        s.drop_longitude_deg,
+        s.design.is_some(),
+    ) {
+        let Some(d) = s.landing_drift_m else {
+            // No current profile: it drops, lands and surfaces on the station.
+            let _ = writeln!(
+                o,
+                "  drop and surface at {} (no current profile: on the station)",
+                dm(lat, lon)
+            );
+            return station_learning(o, s);
+        };
         let _ = writeln!(
             o,
             "  drop at {}: drifts {d:.0} m on the way down and lands on the station",
@@ -220,6 +231,12 @@ fn station_text(o: &mut String, i: usize, s: &StationPlan) {
             );
         }
     }
+    station_learning(o, s);
+}
+
+/// Writes what a station's plan learned from the dives (its drag scale) and its warnings to
+/// `o`.
+fn station_learning(o: &mut String, s: &StationPlan) {
     if s.dived || !s.calibrated_from.is_empty() {
         let _ = writeln!(
             o,
