@@ -340,3 +340,36 @@ fn a_bad_start_position_is_refused_naming_the_option_and_range() {
     let (_, _, err) = run(&["cruise", FIVE, "--from", "95,10"]);
     assert!(err.contains("-90 to 90"), "{err}");
 }
+
+#[test]
+fn the_help_gives_the_limits_the_code_keeps_and_too_many_stations_are_refused() {
+    let (code, out, _) = run(&["cruise", "--help"]);
+    assert_eq!(code, 0);
+    let help = out.split_whitespace().collect::<Vec<_>>().join(" ");
+    let said = format!(
+        "(exact up to {} stations, at most {})",
+        route::EXACT_MAX,
+        route::MAX_ROUTE_STATIONS
+    );
+    assert!(help.contains(&said), "{said} in {help}");
+    let dir = tempfile::tempdir().unwrap();
+    let list = dir.path().join("many.csv");
+    let mut text = String::from("name,latitude,longitude,depth_m\n");
+    for i in 0..=route::MAX_ROUTE_STATIONS {
+        let x = i as f64;
+        text.push_str(&format!(
+            "S{i},{:.4},{:.4},4000\n",
+            16.0 + (x * 0.37).sin(),
+            134.0 + (x * 0.71).cos()
+        ));
+    }
+    std::fs::write(&list, text).unwrap();
+    let l = list.to_str().unwrap();
+    let (code, _, err) = run(&["cruise", l, "--monte-carlo", "0", "--order", "shortest"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains(&format!("at most {}", route::MAX_ROUTE_STATIONS)),
+        "{err}"
+    );
+    assert!(err.contains("many.csv"), "{err}");
+}
