@@ -135,21 +135,19 @@ fn the_records_keep_their_keys() {
         let keys = set(f.as_object().expect("an object").keys().map(String::as_str));
         assert_eq!(keys, set(FIX_KEYS.into_iter().chain(FIX_ADDED)), "{f}");
     }
-    let keys = set(
-        summary
-            .as_object()
-            .expect("an object")
-            .keys()
-            .map(String::as_str),
-    );
+    let keys = set(summary
+        .as_object()
+        .expect("an object")
+        .keys()
+        .map(String::as_str));
     assert_eq!(keys, set(SUMMARY_KEYS.into_iter().chain(SUMMARY_ADDED)));
 }
 
 #[test]
 fn a_records_estimate_is_the_estimators() {
     let m = lander::mission::embedded();
-    let mut s = lander::live::session::Session::new(&m, &m.design, m.site.depth_m, None)
-        .expect("lands");
+    let mut s =
+        lander::live::session::Session::new(&m, &m.design, m.site.depth_m, None).expect("lands");
     let text = std::fs::read_to_string("assets/live/descent-2021.nmea").expect("feed");
     let mut checked = 0;
     for line in text.lines() {

@@ -359,7 +359,7 @@ fn depth_chart(frame: &mut Frame, area: Rect, app: &LiveView) {
     );
     let e = est.estimate();
     // The band: the descent at the p5 and p95 landing times.
-    let band: Vec<(f64, f64)> = match (e.eta_p5_s, e.eta_p95_s, e.fitted) {
+    let mut band: Vec<(f64, f64)> = match (e.eta_p5_s, e.eta_p95_s, e.fitted) {
         (Some(p5), Some(p95), true) if p5 > 0.0 && p95 > 0.0 => {
             let mut b = curve(app, nominal.landing_s / p5);
             b.extend(curve(app, nominal.landing_s / p95));
@@ -367,6 +367,11 @@ fn depth_chart(frame: &mut Frame, area: Rect, app: &LiveView) {
         }
         _ => Vec::new(),
     };
+    if !app.following_lander() {
+        // Another beacon's fixes only: no fit, no band.
+        fitted.clear();
+        band.clear();
+    }
     let accepted: Vec<(f64, f64)> = app.accepted.iter().map(|&(t, z)| (t, -z)).collect();
     let rejected: Vec<(f64, f64)> = app.rejected.iter().map(|&(t, z)| (t, -z)).collect();
     let t_max = planned
