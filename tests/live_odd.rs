@@ -297,6 +297,11 @@ fn only_the_lander_gets_predictions_checks_and_alarms() {
         }
     }
     assert!(others > 100, "{others}");
+    // Every beacon's time counts from the lander's drop (23:20:00): the rosette's first fix,
+    // at 23:40:00, is 20 min after it, not its own zero.
+    let first_b07 = fixes.iter().find(|f| f["beacon"] == "B07").expect("B07");
+    assert_eq!(first_b07["utc"], "23:40:00.00");
+    assert_eq!(first_b07["t_s"], 1200.0);
     let roles: Vec<_> = summary["beacons"]
         .as_array()
         .expect("beacons")

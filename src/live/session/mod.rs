@@ -128,6 +128,8 @@ pub struct Session {
     release_refused: Option<String>,
     /// The recent times of day, voting on the feed's clock.
     clock: clock::FeedClock,
+    /// Whether the lander's drop was given to every track.
+    drop_shared: bool,
     ranges: RangeSettings,
     counts: Counts,
     mission: Mission,
@@ -175,6 +177,7 @@ impl Session {
             pending_release_tod_s: None,
             release_refused: None,
             clock: clock::FeedClock::default(),
+            drop_shared: false,
             ranges: RangeSettings::from_mission(mission, depth_m),
             counts: Counts::default(),
             mission: mission.clone(),
@@ -430,6 +433,18 @@ impl Session {
         if let Some(u) = fix.utc_s {
             self.last_utc_s = Some(u);
         }
+        // The lander's drop is the dive's: found on its track (its first fix near the
+        // surface), it is given to every track that has none, so every beacon's T+ counts from
+        // the same drop.
+        if !self.drop_shared
+            && Some(i) == self.selected
+            && fix.utc_s.is_some()
+            && let Some(tod) = self.dives[i].track.drop_utc_s()
+        {
+            self.drop_shared = true;
+            self.drop_at(tod);
+        }
+        let d = &mut self.dives[i];
         let mut before_drop = false;
         let rejected = match &fix.verdict {
             Verdict::Accepted => {
