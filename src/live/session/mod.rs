@@ -298,6 +298,19 @@ impl Session {
         }
     }
 
+    /// The lander's drop is the dive's: found on its track (its first fix near the surface),
+    /// it is given to every track that has none, so every beacon's T+ counts from the same drop.
+    fn share_drop(&mut self, i: usize, fix: &TrackedFix) {
+        if !self.drop_shared
+            && Some(i) == self.selected
+            && fix.utc_s.is_some()
+            && let Some(tod) = self.dives[i].track.drop_utc_s()
+        {
+            self.drop_shared = true;
+            self.drop_at(tod);
+        }
+    }
+
     /// The dive of beacon `id`, made when first heard; `None` past [`MAX_BEACONS`].
     fn dive_index(&mut self, id: &str) -> Option<usize> {
         if let Some(i) = self.dives.iter().position(|d| d.beacon == id) {
@@ -433,17 +446,7 @@ impl Session {
         if let Some(u) = fix.utc_s {
             self.last_utc_s = Some(u);
         }
-        // The lander's drop is the dive's: found on its track (its first fix near the
-        // surface), it is given to every track that has none, so every beacon's T+ counts from
-        // the same drop.
-        if !self.drop_shared
-            && Some(i) == self.selected
-            && fix.utc_s.is_some()
-            && let Some(tod) = self.dives[i].track.drop_utc_s()
-        {
-            self.drop_shared = true;
-            self.drop_at(tod);
-        }
+        self.share_drop(i, &fix);
         let d = &mut self.dives[i];
         let mut before_drop = false;
         let rejected = match &fix.verdict {
