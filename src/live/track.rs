@@ -662,7 +662,7 @@ mod tests {
             let r = t.feed(&at(s, z, 0.0, 0.0)).expect("fix");
             rejected += usize::from(!r.accepted());
         }
-        assert!(rejected <= RUN_FIXES - 1, "{rejected}");
+        assert!(rejected < RUN_FIXES, "{rejected}");
     }
 
     #[test]

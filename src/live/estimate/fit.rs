@@ -28,6 +28,15 @@
 //! that extrapolates it; it does not predict the next fix better). Correlated residuals (a real
 //! lander's speed wanders) fool an information criterion built on the fixes' stated noise; they
 //! do not fool a prediction of fixes not yet seen.
+//!
+//! **Dense fixes.** Prediction evidence is slow to come on a dense feed: the early checkpoints
+//! fit the trend on a few hundred metres and predict no better than the one-scale fit, while
+//! at 40 % of the descent hundreds of fixes already fix `b`. So with at least
+//! [`TREND_MIN_FIXES`] fixes the trend also enters when its `b` stands [`TREND_Z`] standard
+//! deviations from zero, the variance widened by `(1 + ρ)/(1 − ρ)` for the lag-one correlation
+//! `ρ` of its residuals: a wandering lander's correlated residuals carry fewer independent fixes
+//! than they number, and the test asks for that many more. A dozen sparse fixes never decide
+//! this way.
 
 use super::{DEPTH_TREND_PRIOR, Estimator, MAX_FIT_POINTS, MIN_FIT_DEPTH_M, MIN_FIT_FIXES, Z95};
 use crate::live::nominal::DepthTable;
@@ -47,6 +56,13 @@ pub const MIN_TRIAL_BIN: usize = CHECKPOINTS / 16;
 /// Checkpoint bins in a row (each deeper than the last) at which the one-scale fit must lie
 /// outside the mission's own interval before the model is rejected.
 pub const MISMATCH_BINS: usize = 3;
+/// Standard deviations from 0 the depth trend's `b` must stand, its covariance widened for the
+/// residuals' correlation, for the trend to enter without prediction evidence (about one chance
+/// in 10⁴ by noise alone, normal).
+pub const TREND_Z: f64 = 2.0;
+/// Fewest fixes in the fit set before [`TREND_Z`] may decide (a sparse log's dozen fixes
+/// cannot show their residuals' correlation).
+pub const TREND_MIN_FIXES: usize = 60;
 /// Prior standard deviation of the start's offset `w`, s.
 pub const START_SD_S: f64 = 60.0;
 /// Prior standard deviation of the scale `a` in the fit: wide, the fixes decide.
@@ -170,6 +186,9 @@ pub(super) struct Selection {
     pub(super) mission_p5_p95_s: (f64, f64),
     /// Whether the one-scale fit's landing time has left them.
     pub(super) mismatch: bool,
+    /// Whether the depth trend's fitted `b` stands [`TREND_Z`] standard deviations from 0 with
+    /// the covariance widened for correlated residuals.
+    trend_significant: bool,
     /// Depth bins in a row where it lay outside them, and the last such bin.
     outside: (usize, Option<usize>),
 }
@@ -185,6 +204,7 @@ impl Selection {
             chosen: 0,
             mission_p5_p95_s: (0.0, f64::INFINITY),
             mismatch: false,
+            trend_significant: false,
             outside: (0, None),
         }
     }
@@ -214,9 +234,11 @@ impl Selection {
     }
 
     /// The fit in use: the steady fit once the mission's model is rejected, else the depth
-    /// trend when its predictions have been better by [`EVIDENCE_RATIO`], else the one-scale.
+    /// trend when its predictions have been better by [`EVIDENCE_RATIO`] or its `b` is
+    /// significant on dense fixes, else the one-scale.
     fn choose(&mut self) {
-        let trend = self.trials >= MIN_TRIALS && self.sse[1] < EVIDENCE_RATIO * self.sse[0];
+        let predicted = self.trials >= MIN_TRIALS && self.sse[1] < EVIDENCE_RATIO * self.sse[0];
+        let trend = predicted || self.trend_significant;
         self.chosen = if self.mismatch { 2 } else { usize::from(trend) };
     }
 }
@@ -283,6 +305,7 @@ impl Estimator {
             sel.outside = (sel.outside.0 + 1, Some(bin));
             sel.mismatch |= sel.outside.0 >= MISMATCH_BINS;
         }
+        self.selection.trend_significant = self.trend_significant(&fits[1]);
         self.selection.choose();
         let chosen = self.selection.chosen;
         self.fit = fits[chosen];
@@ -295,6 +318,33 @@ impl Estimator {
                 s.checkpoints[bin] = Some(s.fits);
             }
         }
+    }
+
+    /// Whether the depth trend `f`'s `b` stands [`TREND_Z`] standard deviations from 0 on at
+    /// least [`TREND_MIN_FIXES`] fixes, its variance widened by `(1 + ρ)/(1 − ρ)` for the lag-one
+    /// correlation `ρ` of its time residuals (an AR(1) series carries that many times fewer
+    /// independent fixes; Bartlett 1946).
+    fn trend_significant(&self, f: &DescentFit) -> bool {
+        let n = self.thin.len();
+        if n < TREND_MIN_FIXES {
+            return false;
+        }
+        let seabed = self.nominal.seabed_m;
+        let r: Vec<f64> = self
+            .thin
+            .iter()
+            .map(|p| p.t_s - f.time_s(&self.table, p.depth_m.min(seabed)))
+            .collect();
+        let mean = r.iter().sum::<f64>() / n as f64;
+        let var: f64 = r.iter().map(|x| (x - mean) * (x - mean)).sum();
+        let lag: f64 = r.windows(2).map(|w| (w[0] - mean) * (w[1] - mean)).sum();
+        let rho = if var > 0.0 {
+            (lag / var).clamp(0.0, 0.95)
+        } else {
+            0.0
+        };
+        let var_b = f.cov[1][1] * (1.0 + rho) / (1.0 - rho);
+        var_b > 0.0 && f.b.abs() > TREND_Z * var_b.sqrt()
     }
 
     /// Gathers the fit set: at most [`MAX_FIT_POINTS`] kept fixes below [`MIN_FIT_DEPTH_M`],

@@ -47,11 +47,25 @@ impl Track {
         en: Option<(f64, f64)>,
         accuracy_m: Option<f64>,
     ) -> Result<(), Failure> {
-        let b = &self.bounds;
-        let fail = |word: &'static str, message: String, track: bool| {
-            Err((Rejection { word, message }, track))
-        };
         let sigma = noise_floor_m(depth_m).max(accuracy_m.unwrap_or(0.0));
+        self.judge_depth(depth_m)?;
+        let Some(last) = self.window.back() else {
+            return Ok(());
+        };
+        self.judge_rates(last, t_s, depth_m, en, sigma)?;
+        if self.window.len() < 4 {
+            return Ok(());
+        }
+        self.judge_depth_track(t_s, depth_m, sigma)?;
+        if let Some(en) = en {
+            self.judge_position_track(t_s, en, sigma)?;
+        }
+        Ok(())
+    }
+
+    /// The depth against the seabed and the surface (bounds).
+    fn judge_depth(&self, depth_m: f64) -> Result<(), Failure> {
+        let b = &self.bounds;
         let deepest = b.seabed_m + (0.05 * b.seabed_m).max(100.0);
         if depth_m > deepest {
             return fail(
@@ -70,9 +84,19 @@ impl Track {
                 false,
             );
         }
-        let Some(last) = self.window.back() else {
-            return Ok(());
-        };
+        Ok(())
+    }
+
+    /// The order and the speeds since the last accepted fix `last` (track tests but the order).
+    fn judge_rates(
+        &self,
+        last: &super::Point,
+        t_s: f64,
+        depth_m: f64,
+        en: Option<(f64, f64)>,
+        sigma: f64,
+    ) -> Result<(), Failure> {
+        let b = &self.bounds;
         let dt = t_s - last.t_s;
         if dt <= 0.0 {
             return fail(
@@ -119,16 +143,18 @@ impl Track {
                 );
             }
         }
-        if self.window.len() < 4 {
-            return Ok(());
-        }
+        Ok(())
+    }
+
+    /// The depth against the robust line through the window.
+    fn judge_depth_track(&self, t_s: f64, depth_m: f64, sigma: f64) -> Result<(), Failure> {
         let first = self.window[0].t_s;
         let span = t_s - first;
         let ts: Vec<f64> = self.window.iter().map(|p| p.t_s).collect();
         let zs: Vec<f64> = self.window.iter().map(|p| p.depth_m).collect();
         let (predicted, spread) = robust_line(&ts, &zs, t_s);
         let slope = (predicted - robust_line(&ts, &zs, first).0) / span.max(1e-9);
-        let curvature = bend_m(b, slope.abs(), span);
+        let curvature = bend_m(&self.bounds, slope.abs(), span);
         let tol = 5.0 * spread.max(sigma) + curvature;
         let off = depth_m - predicted;
         if off.abs() > tol {
@@ -141,31 +167,46 @@ impl Track {
                 true,
             );
         }
-        if let Some((e, n)) = en {
-            let with_en: Vec<(f64, f64, f64)> = self
-                .window
-                .iter()
-                .filter_map(|p| p.en.map(|(e, n)| (p.t_s, e, n)))
-                .collect();
-            if with_en.len() >= 4 {
-                let ts: Vec<f64> = with_en.iter().map(|p| p.0).collect();
-                let es: Vec<f64> = with_en.iter().map(|p| p.1).collect();
-                let ns: Vec<f64> = with_en.iter().map(|p| p.2).collect();
-                let (pe, se) = robust_line(&ts, &es, t_s);
-                let (pn, sn) = robust_line(&ts, &ns, t_s);
-                let tol = 5.0 * se.hypot(sn).max(sigma) + 0.05 * span;
-                let off = (e - pe).hypot(n - pn);
-                if off > tol {
-                    return fail(
-                        "horizontal-jump",
-                        format!("position is {off:.0} m off the track (allowed {tol:.0} m)"),
-                        true,
-                    );
-                }
-            }
+        Ok(())
+    }
+
+    /// The position against the robust lines through the window's positions.
+    fn judge_position_track(
+        &self,
+        t_s: f64,
+        (e, n): (f64, f64),
+        sigma: f64,
+    ) -> Result<(), Failure> {
+        let with_en: Vec<(f64, f64, f64)> = self
+            .window
+            .iter()
+            .filter_map(|p| p.en.map(|(e, n)| (p.t_s, e, n)))
+            .collect();
+        if with_en.len() < 4 {
+            return Ok(());
+        }
+        let span = t_s - self.window[0].t_s;
+        let ts: Vec<f64> = with_en.iter().map(|p| p.0).collect();
+        let es: Vec<f64> = with_en.iter().map(|p| p.1).collect();
+        let ns: Vec<f64> = with_en.iter().map(|p| p.2).collect();
+        let (pe, se) = robust_line(&ts, &es, t_s);
+        let (pn, sn) = robust_line(&ts, &ns, t_s);
+        let tol = 5.0 * se.hypot(sn).max(sigma) + 0.05 * span;
+        let off = (e - pe).hypot(n - pn);
+        if off > tol {
+            return fail(
+                "horizontal-jump",
+                format!("position is {off:.0} m off the track (allowed {tol:.0} m)"),
+                true,
+            );
         }
         Ok(())
     }
+}
+
+/// A rejection with `word` and `message`; `track` when the track tests (not a bound) failed.
+fn fail(word: &'static str, message: String, track: bool) -> Result<(), Failure> {
+    Err((Rejection { word, message }, track))
 }
 
 /// How far a lander's depth may leave a straight line over `span_s`, m: what the largest
