@@ -64,6 +64,12 @@ fn the_2021_log_with_every_shipped_mission() {
                 );
             }
             let alarms = f["alarms"].as_array().expect("alarms");
+            // Fixes minutes apart are the log's cadence, not a silence.
+            assert!(
+                !alarms.iter().any(|a| a == "no-fix"),
+                "{mission} at {} min: {f}",
+                t / 60.0
+            );
             if mismatch_at.is_none() && alarms.iter().any(|a| a == "model-mismatch") {
                 mismatch_at = Some(t);
             }

@@ -75,6 +75,11 @@ pub const SURFACED_M: f64 = SURFACE_M;
 pub const MIN_ASCENT_FIXES: usize = 5;
 /// Most accepted fixes kept; past it every other one is dropped (memory stays bounded).
 pub const MAX_STORED: usize = 200_000;
+/// Latest gaps between accepted fixes the feed's cadence is the median of.
+pub const CADENCE_GAPS: usize = 9;
+/// `no-fix` waits this many of the feed's typical gaps when that is longer than the mission's
+/// limit (a log with fixes minutes apart is not silent between them).
+pub const NO_FIX_CADENCE: f64 = 3.0;
 /// One-sided normal quantile of 95 % (p5 and p95 are ±1.645 σ).
 const Z95: f64 = 1.644_853_6;
 
@@ -356,6 +361,21 @@ impl Estimator {
         self.kept.last().map(|p| p.t_s)
     }
 
+    /// How long without an accepted fix raises `no-fix`, s: the mission's limit, or
+    /// [`NO_FIX_CADENCE`] times the median of the feed's last [`CADENCE_GAPS`] gaps between
+    /// accepted fixes when longer.
+    pub fn no_fix_limit_s(&self) -> f64 {
+        let n = self.kept.len();
+        let mut gaps: Vec<f64> = self.kept[n.saturating_sub(CADENCE_GAPS + 1)..]
+            .windows(2)
+            .map(|w| w[1].t_s - w[0].t_s)
+            .filter(|g| g.is_finite())
+            .collect();
+        gaps.sort_by(f64::total_cmp);
+        let typical = gaps.get(gaps.len() / 2).copied().unwrap_or(0.0);
+        self.settings.no_fix_alarm_s.max(NO_FIX_CADENCE * typical)
+    }
+
     /// Marks the dive started (the drop is known) without a fix yet.
     pub fn start(&mut self) {
         if self.state == State::Waiting {
@@ -468,11 +488,11 @@ impl Estimator {
         );
         if watched
             && let (Some(now), Some(last)) = (now_s, self.last_fix_s().or(Some(0.0)))
-            && now - last > s.no_fix_alarm_s
+            && now - last > self.no_fix_limit_s()
         {
             out.push(Alarm::NoFix {
                 age_s: now - last,
-                limit_s: s.no_fix_alarm_s,
+                limit_s: self.no_fix_limit_s(),
             });
         }
         if self.state == State::Stalled

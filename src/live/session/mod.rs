@@ -455,7 +455,7 @@ impl Session {
         let d = &self.dives[i];
         let mut alarms = d.estimator.alarms(fix.t_s);
         if let (Some(t), Some(p), true) = (fix.t_s, previous, fix.accepted()) {
-            let limit = d.estimator.settings().no_fix_alarm_s;
+            let limit = d.estimator.no_fix_limit_s();
             if t - p > limit && !alarms.iter().any(|a| a.word() == "no-fix") {
                 alarms.insert(
                     0,
