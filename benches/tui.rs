@@ -6,7 +6,9 @@
 //! sea-water mission (TEOS-10 column, current, uncertainties), where a keystroke also plans the
 //! whole dive and runs the per-keystroke Monte Carlo, with the charts or the whole-dive view;
 //! these keystrokes go back and forth between two designs, so after the first two they are
-//! served from the planner's per-design caches (`tui::app::cache`) and cost the frame.
+//! served from the planner's per-design caches (`tui::app::cache`) and cost the frame; the
+//! mission's dive log is missed by its model, so the calibrated column is drawn beside it (its
+//! prediction kept per design too). Target for `keystroke_seawater_charts_120x40`: < 1 ms.
 //! `keystroke_seawater_new_design_120x40`: a new design at almost every keystroke (a walk of
 //! fine steps), everything computed afresh. `startup_to_first_frame`: load the embedded
 //! mission, its dive log and its shipped Pareto set, draw the first 80×24 frame; target
@@ -79,6 +81,10 @@ fn bench(c: &mut Criterion) {
     };
     let mut dive_app = build_app(&seawater).expect("sea-water mission");
     assert!(matches!(dive_app.derived.monte_carlo, Some(Ok(_))));
+    assert!(
+        dive_app.derived.calibrated.is_some(),
+        "the calibrated column is drawn beside the sea-water mission's model"
+    );
     dive_app.field = Field::Ballast;
     c.bench_function("keystroke_seawater_charts_120x40", |b| {
         b.iter(|| {
