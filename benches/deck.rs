@@ -1,7 +1,11 @@
 //! The deck's speed targets: the exact buildable Pareto set of the example inventory (< 20 ms),
 //! the same with every count at its maximum (10 000) and four weight kinds (the enumeration is
 //! bounded by the ballast range, so it must not grow with the counts), and a 50-station cruise
-//! in which every station is planned, with a 10 000-sample Monte Carlo per station (< 1 s).
+//! in which every station is planned, with a 10 000-sample Monte Carlo per station (< 1 s),
+//! against one station's Monte Carlo (`station_monte_carlo_10000`; target: the cruise at most
+//! ten of them). The cruise's stations of one design share one Monte Carlo, read off at each
+//! depth (`montecarlo::shared`); `cruise_50_stations_mc_10000_one_run_each` runs one per
+//! station, as before, for comparison.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use lander::deck::{budget, cruise, pareto, stations};
@@ -95,6 +99,19 @@ fn bench(c: &mut Criterion) {
     group.sample_size(10);
     group.bench_function("cruise_50_stations_mc_10000", |bench| {
         bench.iter(|| cruise::plan_cruise(&big, &list, &options).expect("cruise"))
+    });
+    let big_model = Model::new(&big);
+    let planned: Vec<(lander::mission::Design, f64)> = check
+        .stations
+        .iter()
+        .filter_map(|s| Some((s.design?, s.depth_m)))
+        .collect();
+    group.bench_function("cruise_50_stations_mc_10000_one_run_each", |bench| {
+        bench.iter(|| {
+            for (design, depth_m) in &planned {
+                lander::montecarlo::run(&big_model, design, *depth_m, &mc).expect("mc");
+            }
+        })
     });
     // The same cruise without the Monte Carlo: the enumeration, the Pareto sets, the dives, the
     // ship's clock (what does not scale with the samples).

@@ -30,6 +30,7 @@ use crate::physics::ascent;
 use crate::physics::dive::{self, DepthGrid, WeightLaw};
 use crate::physics::{Model, lander};
 
+pub mod shared;
 pub mod verdict;
 
 /// Samples per random stream.
@@ -177,18 +178,45 @@ fn normal_pair(rng: &mut ChaCha8Rng) -> (f64, f64) {
     (r * a.cos(), r * a.sin())
 }
 
+/// The draws of chunk `chunk` under `seed`, sample by sample: five standard normals
+/// `[z₁…z₅]` from three Box–Muller pairs of `ChaCha8Rng::seed_from_u64(seed)` on stream
+/// `chunk` (the last pair's second value unused).
+fn draws(seed: u64, chunk: usize) -> impl Iterator<Item = [f64; 5]> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(chunk as u64);
+    std::iter::repeat_with(move || {
+        let (a, b) = normal_pair(&mut rng);
+        let (c, d) = normal_pair(&mut rng);
+        let (e, _) = normal_pair(&mut rng);
+        [a, b, c, d, e]
+    })
+}
+
 /// Time from rest to reach a depth whose steady passage takes `steady_s`, s, for a start-up
 /// time constant `tau_s` = M/(D_q·v_t): the closed form of a constant-force start,
 /// z = v_t·τ·ln cosh(t/τ), gives t = τ·acosh(exp(steady/τ)) = steady + τ·ln(1 + sqrt(1 −
 /// e^(−2·steady/τ))). It is 0 at the surface and steady + τ·ln 2 once the transient is over
 /// (a few τ, seconds here).
+///
+/// Past [`TRANSIENT_OVER`] time constants e^(−2·steady/τ) is below half an ulp of 1, so the
+/// bracket is exactly 2 and the value exactly steady + τ·ln 2: taken without the `exp` and
+/// `ln` calls (the same bits, many times faster when `exp` underflows).
 fn from_rest_s(steady_s: f64, tau_s: f64) -> f64 {
     if tau_s > 0.0 && steady_s.is_finite() {
-        steady_s + tau_s * (1.0 + (1.0 - (-2.0 * steady_s / tau_s).exp()).max(0.0).sqrt()).ln()
+        let x = 2.0 * steady_s / tau_s;
+        if x > TRANSIENT_OVER {
+            steady_s + tau_s * std::f64::consts::LN_2
+        } else {
+            steady_s + tau_s * (1.0 + (1.0 - (-x).exp()).max(0.0).sqrt()).ln()
+        }
     } else {
         steady_s
     }
 }
+
+/// 2·steady/τ beyond which e^(−2·steady/τ) < 2⁻⁵⁴ (half an ulp of 1): 54·ln 2 ≈ 37.4, with
+/// a margin.
+const TRANSIENT_OVER: f64 = 40.0;
 
 /// 1/v for the terminal velocity under force `f` with drag `q·v² + l·v`.
 #[inline]
@@ -197,7 +225,10 @@ fn inverse_speed(f: f64, q: f64, l: f64) -> f64 {
 }
 
 impl Prepared<'_> {
-    fn evaluate(&self, z: [f64; 5]) -> Outcome {
+    /// The descent of the sample drawn as `z`: its weight law, quadratic and linear drag,
+    /// inertia (kg) and water density offset (kg/m³).
+    #[inline]
+    fn descent_of(&self, z: [f64; 5]) -> (WeightLaw, f64, f64, f64, f64) {
         let [sd, sa, ss, sb, sr] = self.sigma;
         let k_drag = (1.0 + sd * z[0]).max(MIN_FACTOR);
         let k_added = (1.0 + sa * z[1]).max(MIN_FACTOR);
@@ -214,6 +245,31 @@ impl Prepared<'_> {
             self.drag.linear_n_s_m * k_drag,
         );
         let mass = self.rigid_mass_kg + d_ballast + self.added_mass_kg * k_added;
+        (law, q, l, mass, d_rho)
+    }
+
+    /// The ascent of the sample drawn as `z`: its lift law, quadratic and linear drag and
+    /// inertia (kg).
+    #[inline]
+    fn ascent_of(&self, z: [f64; 5]) -> (WeightLaw, f64, f64, f64) {
+        let [sd, sa, ss, _, _] = self.sigma;
+        let k_drag = (1.0 + sd * z[0]).max(MIN_FACTOR);
+        let k_added = (1.0 + sa * z[1]).max(MIN_FACTOR);
+        let d_buoyancy = ss * self.spheres_sqrt * z[2];
+        let up = WeightLaw {
+            base_kg: self.ascent.base_kg + d_buoyancy,
+            ..self.ascent
+        };
+        let (qa, la) = (
+            self.ascent_drag.quadratic_n_s2_m2 * k_drag,
+            self.ascent_drag.linear_n_s_m * k_drag,
+        );
+        let mass_a = self.ascent_rigid_mass_kg + self.ascent_added_mass_kg * k_added;
+        (up, qa, la, mass_a)
+    }
+
+    fn evaluate(&self, z: [f64; 5]) -> Outcome {
+        let (law, q, l, mass, d_rho) = self.descent_of(z);
         let grid = self.grid;
         let n = grid.depth_m.len();
         let h3 = grid.weight_m[0];
@@ -256,15 +312,7 @@ impl Prepared<'_> {
             out.landing_velocity_m_s = 1.0 / inverse_speed(last_f, q, l);
         }
         // Ascent from the seabed.
-        let up = WeightLaw {
-            base_kg: self.ascent.base_kg + d_buoyancy,
-            ..self.ascent
-        };
-        let (qa, la) = (
-            self.ascent_drag.quadratic_n_s2_m2 * k_drag,
-            self.ascent_drag.linear_n_s_m * k_drag,
-        );
-        let mass_a = self.ascent_rigid_mass_kg + self.ascent_added_mass_kg * k_added;
+        let (up, qa, la, mass_a) = self.ascent_of(z);
         let mut sum = 0.0;
         let mut rises = qa > 0.0;
         let mut bottom_f = f64::NAN;
@@ -285,13 +333,8 @@ impl Prepared<'_> {
     }
 
     fn run_chunk(&self, seed: u64, chunk: usize, out: &mut [Outcome]) {
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        rng.set_stream(chunk as u64);
-        for o in out {
-            let (a, b) = normal_pair(&mut rng);
-            let (c, d) = normal_pair(&mut rng);
-            let (e, _) = normal_pair(&mut rng);
-            *o = self.evaluate([a, b, c, d, e]);
+        for (o, z) in out.iter_mut().zip(draws(seed, chunk)) {
+            *o = self.evaluate(z);
         }
     }
 }
@@ -302,19 +345,74 @@ pub fn percentiles(values: &mut [f64]) -> Option<Percentiles> {
     if n == 0 {
         return None;
     }
+    // The percentiles in increasing order: each selection only searches what lies above the
+    // one before, which the previous selection left there (the k-th smallest value is the
+    // same whatever order the slice was left in). `last`: the order statistic selected last
+    // and the value just above it.
+    let mut last: Option<(usize, f64, f64)> = None;
     let mut at = |p: f64| {
         let x = p * (n - 1) as f64;
         let k = x.floor() as usize;
-        let (_, lo, right) = values.select_nth_unstable_by(k, f64::total_cmp);
-        let lo = *lo;
-        let hi = right.iter().copied().min_by(f64::total_cmp).unwrap_or(lo);
+        let (lo, hi) = match last {
+            Some((j, lo, hi)) if j >= k => (lo, hi),
+            _ => {
+                let from = last.map_or(0, |(j, _, _)| j + 1);
+                let (_, lo, right) =
+                    values[from..].select_nth_unstable_by(k - from, f64::total_cmp);
+                let lo = *lo;
+                let hi = right.iter().copied().min_by(f64::total_cmp).unwrap_or(lo);
+                (lo, hi)
+            }
+        };
+        last = Some((k, lo, hi));
         lo + (x - k as f64) * (hi - lo)
     };
-    Some(Percentiles {
-        p5: at(0.05),
-        p50: at(0.5),
-        p95: at(0.95),
-    })
+    let p5 = at(0.05);
+    let p50 = at(0.5);
+    let p95 = at(0.95);
+    Some(Percentiles { p5, p50, p95 })
+}
+
+/// Everything a sample of `design` on `grid` needs from `model`, computed once.
+fn prepare<'a>(model: &Model, design: &Design, grid: &'a DepthGrid) -> Prepared<'a> {
+    let mission = model.mission();
+    let u = &mission.uncertainty;
+    let intervals = grid.depth_m.len().saturating_sub(1);
+    let mut band_nodes = [0usize; BAND_LEVELS];
+    for (k, node) in band_nodes.iter_mut().enumerate() {
+        let half = (k as f64 / (BAND_LEVELS - 1) as f64 * intervals as f64 / 2.0).round();
+        *node = (half as usize * 2).min(intervals);
+    }
+    Prepared {
+        grid,
+        band_nodes,
+        g: mission.environment.gravity_m_s2,
+        descent: dive::descent_law(mission, design),
+        ascent: ascent::ascent_law(mission, design),
+        drag: lander::drag_coefficients(mission, design),
+        ascent_drag: ascent::ascent_drag(mission, design),
+        rigid_mass_kg: lander::rigid_body_mass_kg(mission, design),
+        added_mass_kg: mission.lander.added_mass_kg,
+        ascent_rigid_mass_kg: mission.lander.frame_mass_kg
+            - mission.ascent.dropped_hardware_mass_kg,
+        ascent_added_mass_kg: mission
+            .ascent
+            .added_mass_kg
+            .unwrap_or(mission.lander.added_mass_kg),
+        ballast_density_kg_m3: 1.0 / dive::ballast_volume_m3_per_kg(mission),
+        sigma: [
+            u.drag_scale_rel,
+            u.added_mass_rel,
+            u.sphere_buoyancy_kg,
+            u.ballast_kg,
+            u.water_density_kg_m3,
+        ],
+        spheres_sqrt: f64::from(design.spheres).sqrt(),
+        slope: mission.subsidence.slope_mm_per_m_s,
+        intercept: mission.subsidence.intercept_mm,
+        max_time_s: mission.limits.max_descent_time_h * 3600.0,
+        max_subsidence_mm: mission.limits.max_subsidence_mm,
+    }
 }
 
 /// Runs the Monte Carlo for `design` at `depth_m` in the mission's water.
@@ -346,87 +444,62 @@ pub fn run_with_progress(
     options: &Options,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<MonteCarlo, McError> {
-    let mission = model.mission();
     let samples = options.samples;
     if samples == 0 || samples > MAX_SAMPLES {
         return Err(McError::Samples(samples));
     }
-    let u = &mission.uncertainty;
-    let intervals = grid.depth_m.len().saturating_sub(1);
-    let mut band_nodes = [0usize; BAND_LEVELS];
-    for (k, node) in band_nodes.iter_mut().enumerate() {
-        let half = (k as f64 / (BAND_LEVELS - 1) as f64 * intervals as f64 / 2.0).round();
-        *node = (half as usize * 2).min(intervals);
-    }
-    let p = Prepared {
-        grid,
-        band_nodes,
-        g: mission.environment.gravity_m_s2,
-        descent: dive::descent_law(mission, design),
-        ascent: ascent::ascent_law(mission, design),
-        drag: lander::drag_coefficients(mission, design),
-        ascent_drag: ascent::ascent_drag(mission, design),
-        rigid_mass_kg: lander::rigid_body_mass_kg(mission, design),
-        added_mass_kg: mission.lander.added_mass_kg,
-        ascent_rigid_mass_kg: mission.lander.frame_mass_kg
-            - mission.ascent.dropped_hardware_mass_kg,
-        ascent_added_mass_kg: mission
-            .ascent
-            .added_mass_kg
-            .unwrap_or(mission.lander.added_mass_kg),
-        ballast_density_kg_m3: 1.0 / dive::ballast_volume_m3_per_kg(mission),
-        sigma: [
-            u.drag_scale_rel,
-            u.added_mass_rel,
-            u.sphere_buoyancy_kg,
-            u.ballast_kg,
-            u.water_density_kg_m3,
-        ],
-        spheres_sqrt: f64::from(design.spheres).sqrt(),
-        slope: mission.subsidence.slope_mm_per_m_s,
-        intercept: mission.subsidence.intercept_mm,
-        max_time_s: mission.limits.max_descent_time_h * 3600.0,
-        max_subsidence_mm: mission.limits.max_subsidence_mm,
-    };
-    let chunks = samples.div_ceil(CHUNK);
-    let threads = if options.threads == 0 {
-        std::thread::available_parallelism().map_or(1, |n| n.get())
-    } else {
-        options.threads
-    }
-    .clamp(1, chunks);
+    let p = prepare(model, design, grid);
     let seed = options.seed;
     // One buffer for every sample, filled in place chunk by chunk: which thread runs a chunk
     // does not matter, its stream is fixed by its index. Memory: BYTES_PER_SAMPLE a sample.
     let mut outcomes = vec![Outcome::default(); samples];
-    {
-        let work = std::sync::Mutex::new(outcomes.chunks_mut(CHUNK).enumerate());
-        let done = std::sync::atomic::AtomicUsize::new(0);
-        let worker = || {
-            loop {
-                let next = match work.lock() {
-                    Ok(mut it) => it.next(),
-                    Err(_) => None,
-                };
-                let Some((c, buf)) = next else { break };
-                p.run_chunk(seed, c, buf);
-                let n = buf.len();
-                let so_far = done.fetch_add(n, std::sync::atomic::Ordering::Relaxed) + n;
-                progress(so_far, samples);
-            }
-        };
-        std::thread::scope(|s| {
-            // A worker the OS refuses is simply not there: this thread does its share.
-            let handles: Vec<_> = (1..threads)
-                .filter_map(|_| std::thread::Builder::new().spawn_scoped(s, worker).ok())
-                .collect();
-            worker();
-            for h in handles {
-                let _ = h.join();
-            }
-        });
-    }
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    in_chunks(&mut outcomes, CHUNK, options.threads, &|c, buf| {
+        p.run_chunk(seed, c, buf);
+        let n = buf.len();
+        let so_far = done.fetch_add(n, std::sync::atomic::Ordering::Relaxed) + n;
+        progress(so_far, samples);
+    });
     Ok(summarise(&p, &outcomes, options))
+}
+
+/// Calls `work(c, chunk)` on every chunk of `per_chunk` items of `buf` (the last may be
+/// shorter), shared out among `threads` threads (0: every core), each chunk once. Which thread
+/// runs a chunk does not matter when `work` depends only on `c` and the chunk.
+fn in_chunks<T: Send>(
+    buf: &mut [T],
+    per_chunk: usize,
+    threads: usize,
+    work: &(dyn Fn(usize, &mut [T]) + Sync),
+) {
+    let chunks = buf.len().div_ceil(per_chunk.max(1));
+    let threads = if threads == 0 {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    } else {
+        threads
+    }
+    .clamp(1, chunks.max(1));
+    let queue = std::sync::Mutex::new(buf.chunks_mut(per_chunk.max(1)).enumerate());
+    let worker = || {
+        loop {
+            let next = match queue.lock() {
+                Ok(mut it) => it.next(),
+                Err(_) => None,
+            };
+            let Some((c, chunk)) = next else { break };
+            work(c, chunk);
+        }
+    };
+    std::thread::scope(|s| {
+        // A worker the OS refuses is simply not there: this thread does its share.
+        let handles: Vec<_> = (1..threads)
+            .filter_map(|_| std::thread::Builder::new().spawn_scoped(s, worker).ok())
+            .collect();
+        worker();
+        for h in handles {
+            let _ = h.join();
+        }
+    });
 }
 
 fn summarise(p: &Prepared, outcomes: &[Outcome], options: &Options) -> MonteCarlo {
@@ -521,5 +594,28 @@ fn summarise(p: &Prepared, outcomes: &[Outcome], options: &Options) -> MonteCarl
             any: frac(f_any),
         },
         band,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn from_rest_past_the_transient_is_the_full_formula_bit_for_bit() {
+        let full = |steady: f64, tau: f64| {
+            steady + tau * (1.0 + (1.0 - (-2.0 * steady / tau).exp()).max(0.0).sqrt()).ln()
+        };
+        for tau in [0.5, 7.0, 31.0] {
+            for k in 0..2000 {
+                let steady = tau * TRANSIENT_OVER / 2.0 * (1.0 + f64::from(k) * 0.37);
+                assert_eq!(
+                    from_rest_s(steady, tau).to_bits(),
+                    full(steady, tau).to_bits()
+                );
+            }
+            // Below it the full formula is taken.
+            assert_eq!(from_rest_s(tau, tau), full(tau, tau));
+        }
     }
 }

@@ -356,3 +356,131 @@ mod props {
         }
     }
 }
+
+/// The Monte Carlo of `design` at `depth_m`, run alone.
+fn alone(
+    model: &physics::Model,
+    design: &mission::Design,
+    depth_m: f64,
+    o: &Options,
+) -> montecarlo::MonteCarlo {
+    montecarlo::run(model, design, depth_m, o).expect("runs")
+}
+
+/// `a` and `b` agree to `rel` of `a`'s size (and to 1e-9 absolutely).
+fn close(a: f64, b: f64, rel: f64) -> bool {
+    (a - b).abs() <= rel * a.abs().max(b.abs()) + 1e-9
+}
+
+#[test]
+fn stations_sharing_a_design_give_the_figures_of_a_run_each() {
+    // The sea-water mission (TEOS-10 column, every uncertainty declared): three stations of
+    // one design at different depths, one of another ballast, one of another plate (so its
+    // ascent is its own), one deeper than the others of its design.
+    let m = seawater();
+    let model = physics::Model::new(&m);
+    let d = m.design;
+    let heavier = mission::Design {
+        ballast_kg: d.ballast_kg + 20.0,
+        ..d
+    };
+    let other_plate = mission::Design {
+        plate_area_m2: d.plate_area_m2 + 0.1,
+        ..d
+    };
+    let stations = [
+        (d, 5133.0),
+        (heavier, 4100.0),
+        (d, 3000.0),
+        (other_plate, 5133.0),
+        (d, 3061.0),
+        (heavier, 5816.0),
+    ];
+    let requests: Vec<montecarlo::shared::Request<'_>> = stations
+        .iter()
+        .map(|&(design, depth_m)| montecarlo::shared::Request {
+            model: &model,
+            design,
+            depth_m,
+        })
+        .collect();
+    let o = opts(4000, 5, 2);
+    let shared = montecarlo::shared::run_many(&requests, &o).expect("runs");
+    assert_eq!(shared.len(), stations.len());
+    // The sampling noise of a median: its standard error is about 1.25 σ/√N, σ the spread
+    // (p95 − p5 ≈ 3.3 σ). The shared run differs only by its quadrature nodes (a relative
+    // 1e-6 where the thermocline bends the integrand): a hundred times below the noise.
+    for (&(design, depth_m), s) in stations.iter().zip(&shared) {
+        let a = alone(&model, &design, depth_m, &o);
+        assert_eq!((s.samples, s.seed, s.landed), (a.samples, a.seed, a.landed));
+        let fa = a.failure_probability;
+        let fs = s.failure_probability;
+        for (x, y) in [
+            (fa.sinks, fs.sinks),
+            (fa.descent_time, fs.descent_time),
+            (fa.subsidence, fs.subsidence),
+            (fa.rises, fs.rises),
+            (fa.any, fs.any),
+        ] {
+            assert!((x - y).abs() <= 1.0 / o.samples as f64, "{x} vs {y}");
+        }
+        let t = a.descent_time_h.expect("lands");
+        let noise = 1.25 * (t.p95 - t.p5) / 3.3 / (o.samples as f64).sqrt();
+        let ts = s.descent_time_h.expect("lands");
+        for (x, y) in [(t.p5, ts.p5), (t.p50, ts.p50), (t.p95, ts.p95)] {
+            assert!(close(x, y, 1e-5), "{x} vs {y} at {depth_m} m");
+            assert!(
+                (x - y).abs() < 1e-2 * noise,
+                "{x} vs {y}: not far below the noise {noise}"
+            );
+        }
+        for (pa, ps) in [
+            (a.landing_velocity_m_s, s.landing_velocity_m_s),
+            (a.subsidence_mm, s.subsidence_mm),
+            (a.ascent_time_h, s.ascent_time_h),
+        ] {
+            let (pa, ps) = (pa.expect("figure"), ps.expect("figure"));
+            for (x, y) in [(pa.p5, ps.p5), (pa.p50, ps.p50), (pa.p95, ps.p95)] {
+                assert!(close(x, y, 1e-5), "{x} vs {y} at {depth_m} m");
+            }
+        }
+        assert_eq!(a.band.len(), s.band.len());
+        for (ba, bs) in a.band.iter().zip(&s.band) {
+            assert_eq!(
+                ba.depth_m, bs.depth_m,
+                "band levels at the station's own depths"
+            );
+            assert!(
+                close(ba.time_s.p50, bs.time_s.p50, 1e-5),
+                "{ba:?} vs {bs:?}"
+            );
+            assert!(close(ba.time_s.p95, bs.time_s.p95, 1e-5));
+        }
+    }
+    // Alone in its group, a station's figures are a run of its own on the same nodes.
+    let one = montecarlo::shared::run_many(&requests[3..4], &o).expect("runs");
+    assert_eq!(one[0].descent_time_h, shared[3].descent_time_h);
+    assert!(montecarlo::shared::run_many(&requests, &opts(0, 1, 1)).is_err());
+}
+
+#[test]
+fn percentiles_are_those_of_the_sorted_values() {
+    // Against the definition on a sorted copy, for every length up to 40 and repeated values.
+    for n in 1..40usize {
+        let mut v: Vec<f64> = (0..n).map(|i| ((i * 7919) % 13) as f64 * 0.5).collect();
+        let mut sorted = v.clone();
+        sorted.sort_by(f64::total_cmp);
+        let at = |p: f64| {
+            let x = p * (n - 1) as f64;
+            let k = x.floor() as usize;
+            let hi = sorted.get(k + 1).copied().unwrap_or(sorted[k]);
+            sorted[k] + (x - k as f64) * (hi - sorted[k])
+        };
+        let got = percentiles(&mut v).expect("values");
+        assert_eq!(
+            (got.p5, got.p50, got.p95),
+            (at(0.05), at(0.5), at(0.95)),
+            "n = {n}"
+        );
+    }
+}

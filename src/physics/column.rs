@@ -180,6 +180,52 @@ impl DepthGrid {
         }
     }
 
+    /// A grid from 0 through every depth of `stops_m` (ascending, positive; others are
+    /// skipped): composite Simpson on each stretch between two stops, with an even number of
+    /// intervals (at least two) of at most [`GRID_SPACING_M`]. Also returns, per stop kept,
+    /// its node (on the stop, to rounding) and the end weight there (a third of the spacing
+    /// just above it, m): the integral down to a stop is the weighted sum over the nodes
+    /// above it plus that end weight times the value at the stop. Through one stop it is
+    /// [`DepthGrid::new`]'s grid.
+    pub fn through(column: &WaterColumn, stops_m: &[f64]) -> (Self, Vec<(usize, f64)>) {
+        let mut g = DepthGrid {
+            depth_m: vec![0.0],
+            density_kg_m3: vec![column.density_kg_m3(0.0)],
+            weight_m: vec![0.0],
+        };
+        let mut stops = Vec::with_capacity(stops_m.len());
+        let mut top = 0.0;
+        for &bottom in stops_m {
+            if !(bottom.is_finite() && bottom > top) {
+                continue;
+            }
+            let span = bottom - top;
+            let mut intervals = ((span / GRID_SPACING_M).ceil() as usize).max(2);
+            if intervals % 2 == 1 {
+                intervals += 1;
+            }
+            let h = span / intervals as f64;
+            let first = g.depth_m.len() - 1;
+            g.weight_m[first] += h / 3.0;
+            for i in 1..=intervals {
+                let zi = top + i as f64 * h;
+                g.depth_m.push(zi);
+                g.density_kg_m3.push(column.density_kg_m3(zi));
+                let k = if i == intervals {
+                    1.0
+                } else if i % 2 == 1 {
+                    4.0
+                } else {
+                    2.0
+                };
+                g.weight_m.push(k * h / 3.0);
+            }
+            stops.push((g.depth_m.len() - 1, h / 3.0));
+            top = bottom;
+        }
+        (g, stops)
+    }
+
     /// The seabed depth, m.
     pub fn seabed_m(&self) -> f64 {
         self.depth_m.last().copied().unwrap_or(0.0)

@@ -95,6 +95,12 @@ impl Model {
         DepthGrid::new(&self.column, depth_m)
     }
 
+    /// A depth grid through several depths in this model's water ([`DepthGrid::through`]),
+    /// for integrals read off at each of them in one pass.
+    pub fn grid_through(&self, stops_m: &[f64]) -> (DepthGrid, Vec<(usize, f64)>) {
+        DepthGrid::through(&self.column, stops_m)
+    }
+
     /// The descent dynamics of `design`: the heave equation (Eq. 3) with this model's net
     /// force.
     pub fn dynamics(&self, design: &Design) -> DescentDynamics {

@@ -317,7 +317,6 @@ impl<'a> Voyage<'a> {
             &self.stock,
             s,
             log,
-            self.options,
         );
         p.calibrated_from = self.learned[current].from.clone();
         self.station_model.push(current);
@@ -482,6 +481,7 @@ pub fn plan_cruise_with_dives(
     for (i, s) in stations.iter().enumerate() {
         v.station(i, s, dives.get(i).and_then(Option::as_ref));
     }
+    v.monte_carlo();
     let all_planned = v
         .out
         .iter()

@@ -2,7 +2,7 @@
 //! the design chosen from it (or the one its dive log states), the whole dive, the checks, the
 //! Monte Carlo, and where to drop it and where it surfaces.
 
-use super::{Options, StationPlan, clock};
+use super::{StationPlan, clock};
 use crate::deck::budget::Budget;
 use crate::deck::checks;
 use crate::deck::inventory::{self, Inventory, Loading, Stock};
@@ -164,7 +164,6 @@ pub(super) fn plan_station(
     stock: &Stock,
     s: &Station,
     log: Option<&DiveLog>,
-    options: &Options,
 ) -> StationPlan {
     let m = model.mission();
     let swl = m.ship.map(|x| x.safe_working_load_kg);
@@ -184,12 +183,13 @@ pub(super) fn plan_station(
     let Some(point) = chosen else {
         return base;
     };
-    dive_station(&mut base, model, b, inv, s, point, options);
+    dive_station(&mut base, model, b, inv, s, point);
     base
 }
 
 /// Fills `base` with the dive of `point` at station `s`: the whole dive, every check, the
-/// Monte Carlo, the loading list, and the drop and surfacing points.
+/// loading list, and the drop and surfacing points (the Monte Carlo comes after the last
+/// station, [`super::Voyage::monte_carlo`]).
 fn dive_station(
     base: &mut StationPlan,
     model: &Model,
@@ -197,7 +197,6 @@ fn dive_station(
     inv: &Inventory,
     s: &Station,
     point: BuildablePoint,
-    options: &Options,
 ) {
     let m = model.mission();
     let swl = m.ship.map(|x| x.safe_working_load_kg);
@@ -206,16 +205,6 @@ fn dive_station(
     let dive = plan::plan_on(model, &design, &grid, base.bottom_time_h);
     let assessment = physics::assess(model, &design, s.depth_m);
     let deck = checks::all(m, b, &design, s.depth_m, crate::deck::safety_factor(m), swl);
-    let mc = if options.samples > 0 {
-        let o = montecarlo::Options {
-            samples: options.samples,
-            seed: options.seed,
-            threads: options.threads,
-        };
-        montecarlo::run_on(model, &design, &grid, &o).ok()
-    } else {
-        None
-    };
     let surfacing = dive.surfacing_time_h(None);
     base.all_checks_pass =
         assessment.feasible() && dive.ascent.rises() && deck.iter().all(|c| c.pass);
@@ -253,6 +242,39 @@ fn dive_station(
     base.deck_checks = deck;
     base.assessment = Some(assessment);
     base.plan = Some(dive);
-    base.monte_carlo = mc;
     base.point = Some(point);
+}
+
+impl super::Voyage<'_> {
+    /// The Monte Carlo of every station with a design, once every station is planned: one
+    /// run for all the stations of one design and model, read off at each one's depth
+    /// ([`montecarlo::shared`]; the same figures as a run per station, to the quadrature).
+    pub(super) fn monte_carlo(&mut self) {
+        if self.options.samples == 0 {
+            return;
+        }
+        let o = montecarlo::Options {
+            samples: self.options.samples,
+            seed: self.options.seed,
+            threads: self.options.threads,
+        };
+        let planned: Vec<usize> = (0..self.out.len())
+            .filter(|&i| self.out[i].design.is_some())
+            .collect();
+        let requests: Vec<montecarlo::shared::Request<'_>> = planned
+            .iter()
+            .filter_map(|&i| {
+                Some(montecarlo::shared::Request {
+                    model: &self.learned[self.station_model[i]].model,
+                    design: self.out[i].design?,
+                    depth_m: self.out[i].depth_m,
+                })
+            })
+            .collect();
+        if let Ok(runs) = montecarlo::shared::run_many(&requests, &o) {
+            for (i, mc) in planned.into_iter().zip(runs) {
+                self.out[i].monte_carlo = Some(mc);
+            }
+        }
+    }
 }
