@@ -333,7 +333,6 @@ impl<'a> Voyage<'a> {
             &self.stock,
             s,
             log,
-            self.options,
         );
         p.calibrated_from = self.learned[current].from.clone();
         self.station_model.push(current);
@@ -518,6 +517,7 @@ pub fn plan_cruise_routed(
     for (i, (s, log)) in stations.iter().zip(logs).enumerate() {
         v.station(i, s, log);
     }
+    v.monte_carlo();
     let all_planned = v
         .out
         .iter()
