@@ -91,6 +91,9 @@ case $target in
   stations) seed ../assets/cruise/*.csv ;;
   usbl) # the recorded feed, in pieces of 50 lines (a whole feed is longer than -max_len)
     for f in ../assets/live/*; do split -l 50 "$f" "$corpus/seed-$(basename "$f")-"; done ;;
+  survey) # the survey files whole, the ship's GGA recording in pieces of 200 lines
+    seed ../assets/locate/*.txt ../assets/locate/*.log
+    for f in ../assets/locate/*.nmea; do split -l 200 "$f" "$corpus/seed-$(basename "$f")-"; done ;;
   *) echo "run.sh: no seeds known for target $target" >&2 ;;
 esac
 # Inputs that once crashed a target stay in its corpus.

@@ -25,6 +25,7 @@ pub mod montecarlo;
 pub mod optimize;
 pub mod physics;
 pub mod plan;
+pub mod ranging;
 pub mod rebase;
 pub mod report;
 pub mod signals;

@@ -49,9 +49,13 @@ const LAYERS: &[(&str, &[&str])] = &[
             "live::session",
             "live::synth",
             "locate",
+            "ranging",
         ],
     ),
-    ("ship data", &["ctd", "live::sentence", "locate::survey"]),
+    (
+        "ship data",
+        &["ctd", "live::sentence", "locate::survey", "ranging::pings"],
+    ),
     ("physics", &["physics"]),
     (
         "data",

@@ -21,6 +21,7 @@ pub mod nominal;
 pub mod place;
 pub mod position;
 pub mod record;
+pub mod relocate;
 pub mod sentence;
 pub mod session;
 pub mod sound;

@@ -47,6 +47,8 @@ use super::track::{SURFACE_M, TrackedFix, noise_floor_m};
 
 mod detect;
 mod fit;
+// The deck box's relocation hooks (the live view's relocator).
+mod ranged;
 use crate::mission::Mission;
 pub use fit::FIT_NAMES;
 use fit::{DescentFit, Selection};

@@ -22,14 +22,14 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 
 use super::estimate::{Alarm, Estimate, Estimator, Nominal, NominalAscent, Settings, State};
-use super::sentence::{
-    self, Fix, FixKind, FixTime, OperatorEvent, Position, RangeReply, Reject, Sentence,
-};
-use super::track::{FilterBounds, Track, TrackedFix, Verdict, noise_floor_m};
+use super::sentence::{self, Fix, FixTime, OperatorEvent, Reject, Sentence};
+use super::track::{FilterBounds, Track, TrackedFix, Verdict};
+use crate::live::relocate::{self, RelocateSettings, Relocator};
 use crate::mission::{Design, Mission};
 
 mod clock;
 mod output;
+mod ranges;
 mod roles;
 pub use clock::{AGREE_S, RECENT, TOUCHDOWN_WAIT_S};
 pub use output::{BeaconSummary, FixRecord, Summary};
@@ -135,6 +135,8 @@ struct Dive {
     beacon: String,
     track: Track,
     estimator: Estimator,
+    /// The deck box's relocation of this release.
+    relocator: Relocator,
 }
 
 /// The tracking of one stream.
@@ -190,11 +192,17 @@ impl Session {
             bounds.max_ascent_m_s = bounds.max_ascent_m_s.max(3.0 * a.start_velocity_m_s());
         }
         let settings = Settings::from_mission(mission);
+        let ranges = RangeSettings::from_mission(mission, depth_m);
         let mut s = Session {
             fresh: Dive {
                 beacon: String::new(),
                 track: Track::new(bounds, drop_time_of_day_s),
                 estimator: Estimator::with_ascent(nominal, ascent, settings),
+                relocator: Relocator::new(RelocateSettings {
+                    turn_time_s: ranges.turn_time_s,
+                    sound_speed_m_s: ranges.sound_speed_m_s,
+                    seabed_m: depth_m,
+                }),
             },
             dives: Vec::new(),
             lander: mission.live.beacon.clone(),
@@ -204,7 +212,7 @@ impl Session {
             pending_release_tod_s: None,
             release_refused: None,
             clock: clock::FeedClock::default(),
-            ranges: RangeSettings::from_mission(mission, depth_m),
+            ranges,
             counts: Counts::default(),
             mission: mission.clone(),
             design: *design,
@@ -227,6 +235,14 @@ impl Session {
     /// Overrides how ranges are made.
     pub fn set_ranges(&mut self, ranges: RangeSettings) {
         self.ranges = ranges;
+        for d in self
+            .dives
+            .iter_mut()
+            .chain(std::iter::once(&mut self.fresh))
+        {
+            d.relocator
+                .set_range_settings(ranges.turn_time_s, ranges.sound_speed_m_s);
+        }
     }
 
     /// How ranges are made.
@@ -428,6 +444,7 @@ impl Session {
             d.track.feed(&sentence);
             let en = d.track.ship_en();
             d.estimator.set_ship(en);
+            relocate::hooks::ship(&mut d.relocator, &sentence, &d.track);
         }
         let same = |s: &Sentence| std::mem::discriminant(s) == std::mem::discriminant(&sentence);
         self.ship_memory.retain(|s| !same(s));
@@ -527,80 +544,9 @@ impl Session {
         })
     }
 
-    /// A deck-box reply: counted, turned into a depth (module docs) and tracked.
-    fn range(&mut self, r: RangeReply) -> Option<Report> {
-        self.counts.ranges += 1;
-        let beacon = r.beacon();
-        let Some(two_way) = r.two_way_s else {
-            self.counts.fixes += 1;
-            self.counts.rejected += 1;
-            *self.counts.by_beacon.entry(beacon.clone()).or_insert(0) += 1;
-            *self.counts.rejected_by.entry("no-reply").or_insert(0) += 1;
-            let Some(i) = self.dive_index(&beacon) else {
-                let why = "no reply to the ping (TIME = --.---)".into();
-                return Some(self.untracked(&beacon, "no-reply", why));
-            };
-            let d = &self.dives[i];
-            return Some(Report {
-                beacon,
-                role: Role::Lander,
-                fix: None,
-                rejected: Some(("no-reply", "no reply to the ping (TIME = --.---)".into())),
-                before_drop: false,
-                slant_range_m: None,
-                state: d.estimator.state(),
-                estimate: d.estimator.estimate().clone(),
-                alarms: d.estimator.alarms(d.track.since_drop_s(r.time_of_day_s)),
-                drop_utc_s: d.track.drop_utc_s(),
-            });
-        };
-        // A reply within a few metres of zero is the release at the transducer (the drop).
-        let slant = self.ranges.slant_m(two_way);
-        let slant = if slant > -5.0 { slant.max(0.0) } else { slant };
-        let Some(i) = self.dive_index(&beacon) else {
-            // Past MAX_BEACONS: `fix` counts and shows it, untracked.
-            return self.fix(&beacon, &Sentence::Blank, Some(slant));
-        };
-        let d = &self.dives[i];
-        let t = d.track.since_drop_s(r.time_of_day_s);
-        let lander = t.map_or((0.0, 0.0), |t| d.estimator.predicted_en(t));
-        let h = d
-            .track
-            .ship_en()
-            .map_or(0.0, |s| (s.0 - lander.0).hypot(s.1 - lander.1));
-        if slant < h - 3.0 * noise_floor_m(h) || slant < 0.0 {
-            self.counts.fixes += 1;
-            self.counts.rejected += 1;
-            *self.counts.by_beacon.entry(beacon.clone()).or_insert(0) += 1;
-            *self.counts.rejected_by.entry("short-range").or_insert(0) += 1;
-            return Some(Report {
-                beacon,
-                role: Role::Lander,
-                fix: None,
-                rejected: Some((
-                    "short-range",
-                    format!(
-                        "slant range {slant:.0} m is shorter than the {h:.0} m from the ship to the lander's predicted position"
-                    ),
-                )),
-                before_drop: false,
-                slant_range_m: Some(slant),
-                state: d.estimator.state(),
-                estimate: d.estimator.estimate().clone(),
-                alarms: Vec::new(),
-                drop_utc_s: d.track.drop_utc_s(),
-            });
-        }
-        let depth = (slant * slant - h * h).max(0.0).sqrt();
-        let fix = Sentence::Fix(Fix {
-            kind: FixKind::Range,
-            beacon: beacon.clone(),
-            time: FixTime::TimeOfDay(r.time_of_day_s),
-            position: Position::None,
-            depth_m: depth,
-            accuracy_m: None,
-        });
-        self.fix(&beacon, &fix, Some(slant))
+    /// The followed beacon's relocation by the deck box's ranges.
+    pub fn relocator(&self) -> &Relocator {
+        &self.current().relocator
     }
 
     /// The report of a fix of a beacon past [`MAX_BEACONS`]: counted and shown, not tracked.

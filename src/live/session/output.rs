@@ -92,6 +92,7 @@ impl Session {
                 .iter()
                 .map(Alarm::word)
                 .collect(),
+            placement: crate::live::relocate::hooks::placement(self.relocator()),
             calibrate_drag_scale: calibrate.as_ref().and_then(|r| r.as_ref().ok().copied()),
             calibrate_refused: calibrate.and_then(|r| r.err()),
             release_refused: self.release_refused.clone(),
@@ -180,6 +181,7 @@ impl Session {
                 fix.and_then(|f| crate::live::position::pair(f.east_m, f.north_m)),
                 e,
             ),
+            placement: crate::live::relocate::hooks::placement(self.relocator()),
         }
     }
 }
@@ -265,6 +267,9 @@ pub struct FixRecord {
     /// The same positions in degrees (the ellipses stay in metres).
     #[serde(flatten)]
     pub position: Positions,
+    /// What the deck box's relocation found.
+    #[serde(flatten)]
+    pub placement: crate::live::relocate::hooks::Placement,
 }
 
 /// The object printed at the end of input.
@@ -323,6 +328,9 @@ pub struct Summary {
     pub surface_north_m: Option<f64>,
     /// Alarm words at the last fix.
     pub alarms: Vec<&'static str>,
+    /// What the deck box's relocation found.
+    #[serde(flatten)]
+    pub placement: crate::live::relocate::hooks::Placement,
     /// Drag scale `lander calibrate` fits to the accepted descent fixes.
     pub calibrate_drag_scale: Option<f64>,
     /// Why that calibration was refused.

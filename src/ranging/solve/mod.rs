@@ -15,7 +15,7 @@ use thiserror::Error;
 
 mod bounds;
 
-use super::survey::Survey;
+use super::Survey;
 use crate::geo::LatLon;
 
 /// Damping on the sound speed, s²/(m/s)² (OBSrange's `dvp_norm`).
@@ -528,7 +528,7 @@ pub const MAX_VELOCITY_GAP_S: f64 = 180.0;
 
 /// The ship's velocity at ping `i`, m/s east and north: the difference of its neighbours'
 /// positions (those within [`MAX_VELOCITY_GAP_S`]); zero without one.
-fn ship_velocity(pings: &[&super::survey::Ping], en: &[(f64, f64)], i: usize) -> (f64, f64) {
+fn ship_velocity(pings: &[&super::Ping], en: &[(f64, f64)], i: usize) -> (f64, f64) {
     let near = |j: usize| (pings[j].time_s - pings[i].time_s).abs() <= MAX_VELOCITY_GAP_S;
     let a = if i > 0 && near(i - 1) { i - 1 } else { i };
     let b = if i + 1 < pings.len() && near(i + 1) {
