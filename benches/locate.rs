@@ -24,7 +24,9 @@ fn survey_text() -> String {
         multipath_fraction: 0.04,
         ..SurveySpec::example()
     };
-    synth::to_sio(&synth::generate(&spec))
+    let mut s = synth::generate(&spec);
+    s.pings.truncate(50);
+    synth::to_sio(&s)
 }
 
 fn bench(c: &mut Criterion) {
