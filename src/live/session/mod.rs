@@ -24,6 +24,7 @@ use serde::Serialize;
 use super::estimate::{Alarm, Estimate, Estimator, Nominal, NominalAscent, Settings, State};
 use super::sentence::{self, Fix, FixTime, OperatorEvent, Reject, Sentence};
 use super::track::{FilterBounds, Track, TrackedFix, Verdict};
+use crate::live::relocate::{self, RelocateSettings, Relocator};
 use crate::mission::{Design, Mission};
 
 mod clock;
@@ -106,6 +107,8 @@ struct Dive {
     beacon: String,
     track: Track,
     estimator: Estimator,
+    /// The deck box's relocation of this release.
+    relocator: Relocator,
 }
 
 /// The tracking of one stream.
@@ -163,11 +166,17 @@ impl Session {
             bounds.max_ascent_m_s = bounds.max_ascent_m_s.max(3.0 * a.start_velocity_m_s());
         }
         let settings = Settings::from_mission(mission);
+        let ranges = RangeSettings::from_mission(mission, depth_m);
         let mut s = Session {
             fresh: Dive {
                 beacon: String::new(),
                 track: Track::new(bounds, drop_time_of_day_s),
                 estimator: Estimator::with_ascent(nominal, ascent, settings),
+                relocator: Relocator::new(RelocateSettings {
+                    turn_time_s: ranges.turn_time_s,
+                    sound_speed_m_s: ranges.sound_speed_m_s,
+                    seabed_m: depth_m,
+                }),
             },
             dives: Vec::new(),
             lander: mission.live.beacon.clone(),
@@ -178,7 +187,7 @@ impl Session {
             release_refused: None,
             clock: clock::FeedClock::default(),
             drop_shared: false,
-            ranges: RangeSettings::from_mission(mission, depth_m),
+            ranges,
             counts: Counts::default(),
             mission: mission.clone(),
             design: *design,
@@ -201,6 +210,14 @@ impl Session {
     /// Overrides how ranges are made.
     pub fn set_ranges(&mut self, ranges: RangeSettings) {
         self.ranges = ranges;
+        for d in self
+            .dives
+            .iter_mut()
+            .chain(std::iter::once(&mut self.fresh))
+        {
+            d.relocator
+                .set_range_settings(ranges.turn_time_s, ranges.sound_speed_m_s);
+        }
     }
 
     /// How ranges are made.
@@ -415,6 +432,7 @@ impl Session {
             d.track.feed(&sentence);
             let en = d.track.ship_en();
             d.estimator.set_ship(en);
+            relocate::hooks::ship(&mut d.relocator, &sentence, &d.track);
         }
         let same = |s: &Sentence| std::mem::discriminant(s) == std::mem::discriminant(&sentence);
         self.ship_memory.retain(|s| !same(s));
@@ -514,6 +532,11 @@ impl Session {
             estimate: d.estimator.estimate().clone(),
             alarms,
         })
+    }
+
+    /// The followed beacon's relocation by the deck box's ranges.
+    pub fn relocator(&self) -> &Relocator {
+        &self.current().relocator
     }
 
     /// The report of a fix of a beacon past [`MAX_BEACONS`]: counted and shown, not tracked.

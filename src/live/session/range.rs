@@ -1,9 +1,11 @@
 //! Deck-box replies as ranges and depths (the module docs of [`super`]: the slant range
-//! `(t_two_way − t_turn)·c/2`, the depth `√(r² − h²)`).
+//! `(t_two_way − t_turn)·c/2`, the depth `√(r² − h²)`), relocated on the seabed as they come
+//! ([`crate::live::relocate`]).
 
 use serde::Serialize;
 
 use super::{Report, Role, Session};
+use crate::live::relocate;
 use crate::live::sentence::{Fix, FixKind, FixTime, Position, RangeReply, Sentence};
 use crate::live::track::noise_floor_m;
 use crate::mission::Mission;
@@ -51,6 +53,13 @@ impl Session {
                 let why = "no reply to the ping (TIME = --.---)".into();
                 return Some(self.untracked(&beacon, "no-reply", why));
             };
+            let d = &mut self.dives[i];
+            relocate::hooks::no_reply(
+                &mut d.relocator,
+                &mut d.estimator,
+                &d.track,
+                r.time_of_day_s,
+            );
             let d = &self.dives[i];
             return Some(Report {
                 beacon,
@@ -65,16 +74,16 @@ impl Session {
                 drop_utc_s: d.track.drop_utc_s(),
             });
         };
-        // A reply within a few metres of zero is the release at the transducer (the drop).
-        let slant = self.ranges.slant_m(two_way);
-        let slant = if slant > -5.0 { slant.max(0.0) } else { slant };
         let Some(i) = self.dive_index(&beacon) else {
             // Past MAX_BEACONS: `fix` counts and shows it, untracked.
+            let slant = self.ranges.slant_m(two_way);
             return self.fix(&beacon, &Sentence::Blank, Some(slant));
         };
+        let slant = self.relocate_reply(i, r.time_of_day_s, two_way);
+        let slant = if slant > -5.0 { slant.max(0.0) } else { slant };
         let d = &self.dives[i];
         let t = d.track.since_drop_s(r.time_of_day_s);
-        let lander = t.map_or((0.0, 0.0), |t| d.estimator.predicted_en(t));
+        let lander = t.map_or((0.0, 0.0), |t| d.estimator.ranged_en(t));
         let h = d
             .track
             .ship_en()
@@ -111,6 +120,37 @@ impl Session {
             depth_m: depth,
             accuracy_m: None,
         });
-        self.fix(&beacon, &fix, Some(slant))
+        let e = d.estimator.estimate();
+        let surface_before = e.surface_east_m.zip(e.surface_north_m);
+        let report = self.fix(&beacon, &fix, Some(slant));
+        let d = &mut self.dives[i];
+        relocate::hooks::after_fix(&mut d.estimator, surface_before);
+        report.map(|mut r| {
+            r.state = d.estimator.state();
+            r.estimate = d.estimator.estimate().clone();
+            r
+        })
+    }
+
+    /// The relocation's part of a reply of beacon `i` at UTC time of day `tod_s`: refit, set
+    /// the drop a lander found at rest implies, tell the estimator; the slant range, m, at the
+    /// fitted sound speed once located.
+    fn relocate_reply(&mut self, i: usize, tod_s: f64, two_way: f64) -> f64 {
+        // The relocation: refit, set the drop a lander found at rest implies, tell the
+        // estimator; slant ranges then at the fitted sound speed, to the located lander.
+        let d = &mut self.dives[i];
+        let drop = relocate::hooks::reply(&mut d.relocator, &d.estimator, &d.track, tod_s, two_way);
+        if let Some(tod) = drop {
+            self.drop_at(tod);
+        }
+        let d = &mut self.dives[i];
+        relocate::hooks::sync(&d.relocator, &mut d.estimator, &d.track);
+        // A reply within a few metres of zero is the release at the transducer (the drop).
+        relocate::hooks::slant_m(
+            &d.relocator,
+            self.ranges.turn_time_s,
+            self.ranges.sound_speed_m_s,
+            two_way,
+        )
     }
 }
