@@ -12,7 +12,10 @@ fn check(s: &Survey) {
     for p in &s.pings {
         assert!(p.twtt_s.is_finite() && p.twtt_s > 0.0, "{p:?}");
         assert!(p.time_s.is_finite(), "{p:?}");
-        assert!(p.ship.latitude_deg.abs() <= 90.0 && p.ship.longitude_deg.abs() <= 180.0, "{p:?}");
+        assert!(
+            p.ship.latitude_deg.abs() <= 90.0 && p.ship.longitude_deg.abs() <= 180.0,
+            "{p:?}"
+        );
     }
     let settings = Settings {
         tat_ms: 13.0,
