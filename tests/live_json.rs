@@ -107,6 +107,15 @@ const SUMMARY_ADDED: [&str; 5] = [
     "subsidence_mm",
     "surface_ellipse",
 ];
+/// Keys of the relocation from the deck box's ranges, in every record and the summary.
+const LOCATED: [&str; 6] = [
+    "located",
+    "located_depth_m",
+    "located_ellipse95",
+    "located_replies",
+    "located_rms_ms",
+    "located_sound_speed_m_s",
+];
 
 fn set<'a>(keys: impl IntoIterator<Item = &'a str>) -> BTreeSet<String> {
     keys.into_iter().map(str::to_string).collect()
@@ -133,14 +142,14 @@ fn the_records_keep_their_keys() {
     let (summary, fixes) = lines.split_last().expect("lines");
     for f in fixes {
         let keys = set(f.as_object().expect("an object").keys().map(String::as_str));
-        assert_eq!(keys, set(FIX_KEYS.into_iter().chain(FIX_ADDED)), "{f}");
+        assert_eq!(keys, set(FIX_KEYS.into_iter().chain(FIX_ADDED).chain(LOCATED)), "{f}");
     }
     let keys = set(summary
         .as_object()
         .expect("an object")
         .keys()
         .map(String::as_str));
-    assert_eq!(keys, set(SUMMARY_KEYS.into_iter().chain(SUMMARY_ADDED)));
+    assert_eq!(keys, set(SUMMARY_KEYS.into_iter().chain(SUMMARY_ADDED).chain(LOCATED)));
 }
 
 #[test]
