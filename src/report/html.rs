@@ -26,7 +26,7 @@ pub(super) fn html(s: &Sheet) -> String {
          td.num {{ text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }} .fail {{ font-weight: bold; }}\n\
          .checklist td {{ height: 1.2em; }} td:first-child {{ white-space: nowrap; }} .box {{ font-size: 10pt; width: 1.2em; }} .small {{ color: #555; font-size: 8.5pt; }}\n\
          svg {{ width: 100%; height: auto; display: block; }}\n\
-         @media print {{ body {{ margin: 0; font-size: 8.5pt; }} h2 {{ break-after: avoid; }} table, svg {{ break-inside: avoid; }} }}\n\
+         @media print {{ body {{ margin: 0; font-size: 8.5pt; }} h2 {{ break-after: avoid; margin: 0.5em 0 0.2em 0; }} .verdict + p, .verdict + div {{ margin-top: 0.1em; }} table, svg {{ break-inside: avoid; }} }}\n\
          @page {{ size: A4; margin: 12mm; }}\n\
          </style>\n</head>\n<body>\n",
         e(&title)
