@@ -34,7 +34,6 @@ const LONG_FUNCTIONS: &[&str] = &[
     "ctd/profile.rs::process",
     "deck/inventory.rs::space",
     "deck/schema2.rs::expand_doc",
-    "live/track/judge.rs::judge",
     "optimize/front.rs::of",
     "optimize/nsga2/mod.rs::run",
     "optimize/nsga2/sort.rs::select_front",

@@ -364,3 +364,91 @@ fn the_lander_is_the_beacon_that_descends_like_the_mission_not_the_first_heard()
         .expect("B07");
     assert_eq!(last_b07["role"], "other");
 }
+
+/// Fastest landing speed a free-fall lander reaches, m/s (the estimator's bound).
+const MAX_LANDING_SPEED_M_S: f64 = 4.0;
+
+/// Every fix record's estimate keeps its physical bounds: no landing time or p5 before the drop,
+/// no landing p5 before the fix unless the ETA itself has passed, no surfacing before the
+/// touchdown, a landing speed no faster than a lander reaches; a withheld landing says why.
+fn assert_bounded(name: &str, fixes: &[serde_json::Value]) -> usize {
+    let mut withheld = 0;
+    for f in fixes.iter().filter(|f| f["type"] == "fix") {
+        let num = |k: &str| f[k].as_f64();
+        let now = num("t_s").unwrap_or(0.0);
+        for k in [
+            "eta_s",
+            "eta_p5_s",
+            "eta_p95_s",
+            "eta_surface_s",
+            "eta_surface_p5_s",
+        ] {
+            if let Some(t) = num(k) {
+                assert!(t >= 0.0, "{name}: {k} {t} before the drop: {f}");
+            }
+        }
+        if let (Some(p5), Some(eta)) = (num("eta_p5_s"), num("eta_s")) {
+            assert!(
+                p5 >= now.min(eta) - 1e-6,
+                "{name}: p5 {p5} before now {now}: {f}"
+            );
+        }
+        if let (Some(up), Some(down)) = (num("eta_surface_s"), num("eta_s")) {
+            assert!(
+                up >= down,
+                "{name}: surfaces {up} before the touchdown {down}: {f}"
+            );
+        }
+        if let Some(v) = num("landing_velocity_m_s") {
+            assert!(v <= MAX_LANDING_SPEED_M_S, "{name}: landing speed {v}: {f}");
+        }
+        if f["withheld"].is_string() {
+            withheld += 1;
+            assert!(
+                f["eta_s"].is_null() && f["subsidence_mm"].is_null(),
+                "{name}: {f}"
+            );
+        }
+    }
+    withheld
+}
+
+#[test]
+fn no_estimate_leaves_its_physical_bounds() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let m = lander::mission::embedded();
+    let plans = [
+        (
+            "generated whole dive",
+            lander::live::synth::DivePlan::shipped(),
+        ),
+        (
+            "generated no release",
+            lander::live::synth::DivePlan::no_release(),
+        ),
+    ];
+    let mut feeds: Vec<(String, Vec<&str>)> = FEEDS
+        .iter()
+        .map(|f| (f.to_string(), vec![]))
+        .chain([("assets/logs/sea-trial-2021.csv".to_string(), vec![])])
+        .collect();
+    for (name, plan) in plans {
+        let path = dir.path().join(format!("{}.nmea", name.replace(' ', "-")));
+        let feed = lander::live::synth::whole_dive(&m, &plan).expect("dives");
+        std::fs::write(&path, feed).expect("write");
+        feeds.push((path.to_string_lossy().into_owned(), vec![]));
+    }
+    feeds.push((WHOLE_DIVE.to_string(), vec!["--beacon", "B07"]));
+    let mut withheld = 0;
+    for (feed, extra) in &feeds {
+        let mut args = vec!["live", "--replay", feed, "--speed", "0", "--format", "json"];
+        args.extend(extra);
+        let (fixes, _) = json(&args);
+        let n = assert_bounded(feed, &fixes);
+        if !extra.is_empty() {
+            withheld += n;
+        }
+    }
+    // The rosette's beacon taken for the lander stops and rises before the seabed.
+    assert!(withheld > 0, "the rosette's track is never withheld");
+}

@@ -57,6 +57,8 @@ pub fn text_line(s: &Session, r: &Report) -> String {
             line.push_str(&format!("  ETA {at} overdue by {}", hms(now - eta)));
         }
         line.push_str(&band(s, e.eta_p5_s, e.eta_p95_s));
+    } else if let Some(why) = e.withheld {
+        line.push_str(&format!("  landing withheld ({why})"));
     }
     if let (Some(d), Some(sd)) = (e.drag_scale, e.drag_scale_sd) {
         let mark = if e.fitted { "" } else { " (mission)" };

@@ -82,6 +82,14 @@ pub const CADENCE_GAPS: usize = 9;
 /// `no-fix` waits this many of the feed's typical gaps when that is longer than the mission's
 /// limit (a log with fixes minutes apart is not silent between them).
 pub const NO_FIX_CADENCE: f64 = 3.0;
+/// Fastest landing speed any free-fall lander reaches, m/s: benthic landers are ballasted to
+/// land at well under 2 m/s (the paper's designs 0.5–1.5 m/s, Eq. 12's subsidence grows with
+/// it), so a fitted speed above this is a track that is not a descent to the seabed (a stall,
+/// a rise, another beacon), not a landing: its landing figures are withheld.
+pub const MAX_LANDING_SPEED_M_S: f64 = 4.0;
+/// A track whose latest fixes stand this many fix σ above those six before, before the seabed,
+/// is rising.
+pub const RISING_SIGMAS: f64 = 3.0;
 /// One-sided normal quantile of 95 % (p5 and p95 are ±1.645 σ).
 const Z95: f64 = 1.644_853_6;
 
@@ -193,6 +201,10 @@ pub struct Estimate {
     pub surface_north_m: Option<f64>,
     /// Its 95 % ellipse.
     pub surface_ellipse: Option<Ellipse>,
+    /// Why the landing time, speed and subsidence are withheld (`stalled`, `rising`,
+    /// `speed-out-of-bounds`), absent when they are given.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub withheld: Option<&'static str>,
 }
 
 /// An accepted fix kept for the fit.
@@ -618,8 +630,72 @@ impl Estimator {
                 e.ellipse = Some(ellipse);
             }
         }
+        self.bound_landing(&mut e, now_s);
         self.predict_ascent(&mut e, now_s);
         self.estimate = e;
+    }
+
+    /// Keeps the landing figures inside their physical bounds: withheld (with the reason) when
+    /// the lander is stalled or rising before the seabed or the landing speed is above
+    /// [`MAX_LANDING_SPEED_M_S`]; before the touchdown the ETA never before the drop and its p5
+    /// never before now or the drop unless the ETA itself has passed (the interval clipped to
+    /// what can still happen).
+    fn bound_landing(&self, e: &mut Estimate, now_s: f64) {
+        let too_fast = e
+            .landing_velocity_m_s
+            .is_some_and(|v| !(v.is_finite() && v <= MAX_LANDING_SPEED_M_S));
+        let reason = if too_fast {
+            Some("speed-out-of-bounds")
+        } else if self.touchdown.is_some() {
+            None
+        } else if self.state == State::Stalled {
+            Some("stalled")
+        } else if self.rising_before_seabed() {
+            Some("rising")
+        } else {
+            None
+        };
+        if let Some(r) = reason {
+            e.withheld = Some(r);
+            e.eta_s = None;
+            e.eta_p5_s = None;
+            e.eta_p95_s = None;
+            e.landing_velocity_m_s = None;
+            e.subsidence_mm = None;
+            return;
+        }
+        if self.touchdown.is_none() {
+            let floor = now_s.max(0.0);
+            // The ETA never before the drop; once passed it stays (the watch reads "overdue").
+            let eta = e.eta_s.map(|t| t.max(0.0));
+            e.eta_s = eta;
+            e.eta_p5_s = e.eta_p5_s.zip(eta).map(|(p, t)| p.max(floor).min(t));
+            e.eta_p95_s = e.eta_p95_s.zip(eta).map(|(p, t)| p.max(t));
+        }
+    }
+
+    /// Whether the track, not yet down, is rising: the median of its last 3 accepted fixes
+    /// [`RISING_SIGMAS`] fix σ above the median of the 3 fixes six before them (medians, so one
+    /// multipath outlier is not a rise).
+    fn rising_before_seabed(&self) -> bool {
+        let n = self.kept.len();
+        if n < 9 {
+            return false;
+        }
+        let median3 = |w: &[Kept]| {
+            let mut d = [w[0].depth_m, w[1].depth_m, w[2].depth_m];
+            d.sort_by(f64::total_cmp);
+            d[1]
+        };
+        let (old, new) = (
+            median3(&self.kept[n - 9..n - 6]),
+            median3(&self.kept[n - 3..]),
+        );
+        let sigma = self.kept[n - 9..]
+            .iter()
+            .map(|p| p.sigma_m)
+            .fold(noise_floor_m(old), f64::max);
+        old - new > RISING_SIGMAS * sigma
     }
 
     /// The surfacing part of the estimate (module docs of [`super::ascent`]).
@@ -674,8 +750,11 @@ impl Estimator {
             e.surface_east_m = Some(le + de);
             e.surface_north_m = Some(ln + dn);
         }
+        // Never before the touchdown; the p5 not before now either.
+        let touchdown = self.touchdown.map_or(0.0, |td| td.t_s);
+        let eta = eta.max(touchdown);
         e.eta_surface_s = Some(eta);
-        e.eta_surface_p5_s = Some((eta - Z95 * sd).max(now_s.min(eta)));
+        e.eta_surface_p5_s = Some((eta - Z95 * sd).max(touchdown.max(now_s.min(eta))));
         e.eta_surface_p95_s = Some(eta + Z95 * sd);
     }
 }
