@@ -142,14 +142,21 @@ fn the_records_keep_their_keys() {
     let (summary, fixes) = lines.split_last().expect("lines");
     for f in fixes {
         let keys = set(f.as_object().expect("an object").keys().map(String::as_str));
-        assert_eq!(keys, set(FIX_KEYS.into_iter().chain(FIX_ADDED).chain(LOCATED)), "{f}");
+        assert_eq!(
+            keys,
+            set(FIX_KEYS.into_iter().chain(FIX_ADDED).chain(LOCATED)),
+            "{f}"
+        );
     }
     let keys = set(summary
         .as_object()
         .expect("an object")
         .keys()
         .map(String::as_str));
-    assert_eq!(keys, set(SUMMARY_KEYS.into_iter().chain(SUMMARY_ADDED).chain(LOCATED)));
+    assert_eq!(
+        keys,
+        set(SUMMARY_KEYS.into_iter().chain(SUMMARY_ADDED).chain(LOCATED))
+    );
 }
 
 #[test]
