@@ -452,3 +452,58 @@ fn no_estimate_leaves_its_physical_bounds() {
     // The rosette's beacon taken for the lander stops and rises before the seabed.
     assert!(withheld > 0, "the rosette's track is never withheld");
 }
+
+#[test]
+fn ascent_alarms_wait_for_the_fit_and_not_rising_leaves_the_surfacing_unknown() {
+    let (fixes, _) = json(&[
+        "live",
+        "--replay",
+        WHOLE_DIVE,
+        "--release-at",
+        "01:50:17",
+        "--speed",
+        "0",
+        "--format",
+        "json",
+    ]);
+    let lander: Vec<_> = fixes.iter().filter(|f| f["role"] == "lander").collect();
+    let rising = |f: &serde_json::Value| f["state"] == "ascending";
+    let early = lander.iter().filter(|f| rising(f)).take(10);
+    for f in early {
+        let alarms = f["alarms"].to_string();
+        assert!(!alarms.contains("slow-ascent"), "{f}");
+        assert!(!alarms.contains("surfacing-far"), "{f}");
+    }
+    assert!(lander.iter().any(|f| rising(f)), "no ascent");
+    let (fixes, _) = json(&[
+        "live",
+        "--replay",
+        "assets/live/no-release.nmea",
+        "--release-at",
+        "01:30:00",
+        "--speed",
+        "0",
+        "--format",
+        "json",
+    ]);
+    let mut unknown = 0;
+    for f in fixes.iter().filter(|f| f["role"] == "lander") {
+        if f["alarms"].to_string().contains("not-rising") && f["liftoff_t_s"].is_null() {
+            assert!(f["eta_surface_s"].is_null(), "{f}");
+            unknown += 1;
+        }
+    }
+    assert!(unknown > 0, "no not-rising");
+    let out = text(&[
+        "live",
+        "--replay",
+        "assets/live/no-release.nmea",
+        "--release-at",
+        "01:30:00",
+        "--speed",
+        "0",
+        "--format",
+        "text",
+    ]);
+    assert!(out.contains("surfacing unknown"));
+}

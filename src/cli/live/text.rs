@@ -89,6 +89,8 @@ pub fn text_line(s: &Session, r: &Report) -> String {
             line.push_str(&format!(" at E {se:.0} N {sn:.0}"));
         }
         line.push_str(&dm(e.surface_east_m, e.surface_north_m));
+    } else if r.state == State::Releasing && e.liftoff_t_s.is_none() {
+        line.push_str("  surfacing unknown (no lift-off seen)");
     }
     if let Some(k) = e.ascent_scale {
         line.push_str(&format!("  ascent ×{k:.2}"));

@@ -75,6 +75,10 @@ pub const SPARSE_GAP_S: f64 = 60.0;
 pub const SURFACED_M: f64 = SURFACE_M;
 /// Rising fixes before the ascent is refitted (until then: the plan from the lift-off).
 pub const MIN_ASCENT_FIXES: usize = 5;
+/// Rising fixes the ascent fit needs before `slow-ascent` and `surfacing-far` may be raised
+/// (four times [`MIN_ASCENT_FIXES`]: a fit of 3–15 fixes just after the lift-off, still
+/// accelerating and in the fixes' noise, reads as up to ten times too slow).
+pub const ASCENT_ALARM_FIXES: usize = 4 * MIN_ASCENT_FIXES;
 /// Most accepted fixes kept; past it every other one is dropped (memory stays bounded).
 pub const MAX_STORED: usize = 200_000;
 /// Latest gaps between accepted fixes the feed's cadence is the median of.
@@ -567,13 +571,19 @@ impl Estimator {
                 limit_s: s.release_alarm_s,
             });
         }
+        let fitted = self.ascent_fit.is_some()
+            && self.liftoff.is_some_and(|(first, _)| {
+                self.kept.len().saturating_sub(first) >= ASCENT_ALARM_FIXES
+            });
         if self.state == State::Ascending
+            && fitted
             && let Some(k) = e.ascent_scale
             && 1.0 / k > SLOW_ASCENT_RATIO
         {
             out.push(Alarm::SlowAscent { ratio: 1.0 / k });
         }
         if self.state != State::Surfaced
+            && fitted
             && let (Some(ship), Some(east), Some(north)) =
                 (self.ship_en, e.surface_east_m, e.surface_north_m)
         {
@@ -737,7 +747,10 @@ impl Estimator {
                 (eta, sd)
             }
             (None, Some((_, t0)), _) => (t0 + nom.surface_s, prior_sd),
-            (None, None, Some(cmd)) if self.touchdown.is_some() => {
+            // After `not-rising` the surfacing is unknown until a lift-off is seen.
+            (None, None, Some(cmd))
+                if self.touchdown.is_some() && now_s - cmd <= self.settings.release_alarm_s =>
+            {
                 let start = cmd.max(now_s.min(cmd + self.settings.release_alarm_s));
                 (start + nom.surface_s, prior_sd)
             }
