@@ -376,7 +376,7 @@ pub fn run(a: &LiveArgs) -> Result<ExitCode, CliError> {
                     && s.estimator().touchdown().is_none()
                 {
                     let age = last_accepted.elapsed().as_secs_f64();
-                    let limit = s.estimator().settings().no_fix_alarm_s;
+                    let limit = s.estimator().no_fix_limit_s();
                     if age > limit {
                         silence_reported = true;
                         if writeln!(out, "{}", silence_line(format, age, limit)).is_err() {
