@@ -147,7 +147,7 @@ fn simulate_json_reports_the_water() {
 fn readme_seawater_table_and_capture_match_the_model() {
     // The chapter marks the figures it quotes (`<!--f NAME-->174.36<!--/f-->`, each checked
     // against its command by the docs test); the rows are compared without the marks.
-    let readme = without_figure_marks(include_str!("../docs/src/whole-dive.md"));
+    let readme = common::without_figure_marks(include_str!("../docs/src/whole-dive.md"));
     let readme = readme.as_str();
     let sea = seawater();
     let paper = mission::embedded();
@@ -401,27 +401,4 @@ fn check_judges_the_sea_water_design_by_its_column() {
         "0.83",
     ]);
     assert_eq!(code, 0);
-}
-
-/// `text` without the manual's figure marks `<!--f NAME-->` and `<!--/f-->`.
-fn without_figure_marks(text: &str) -> String {
-    let mut out = String::new();
-    let mut rest = text;
-    while let Some(i) = rest.find("<!--f ").or_else(|| rest.find("<!--/f-->")) {
-        let i = [rest.find("<!--f "), rest.find("<!--/f-->")]
-            .into_iter()
-            .flatten()
-            .min()
-            .unwrap_or(i);
-        out.push_str(&rest[..i]);
-        match rest[i..].find("-->") {
-            Some(j) => rest = &rest[i + j + 3..],
-            None => {
-                rest = &rest[i..];
-                break;
-            }
-        }
-    }
-    out.push_str(rest);
-    out
 }

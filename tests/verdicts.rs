@@ -378,7 +378,7 @@ fn the_sheet_chapter_s_two_column_table_is_what_report_prints() {
     for row in rows {
         // The manual marks figures it quotes (`<!--f NAME-->0.4507<!--/f-->`, checked by the
         // docs test); the sheet prints the bare figure.
-        let row = without_figure_marks(row);
+        let row = common::without_figure_marks(row);
         assert!(
             page.contains(&row),
             "the chapter shows `{row}`; the sheet:\n{page}"
@@ -556,22 +556,4 @@ fn the_mission_key_sets_the_threshold_and_is_range_checked() {
         err.contains("limits.max_failure_probability") && err.contains("1.5"),
         "{err}"
     );
-}
-
-/// `row` without the manual's figure marks `<!--f NAME-->` and `<!--/f-->`.
-fn without_figure_marks(row: &str) -> String {
-    let mut out = String::new();
-    let mut rest = row;
-    while let Some(i) = rest.find("<!--") {
-        out.push_str(&rest[..i]);
-        match rest[i..].find("-->") {
-            Some(j) => rest = &rest[i + j + 3..],
-            None => {
-                rest = &rest[i..];
-                break;
-            }
-        }
-    }
-    out.push_str(rest);
-    out
 }

@@ -24,3 +24,28 @@ pub fn run(args: &[&str]) -> (i32, String, String) {
 pub fn default_text() -> &'static str {
     lander::mission::load::EMBEDDED_DEFAULT
 }
+
+/// `text` without the manual's figure marks `<!--f NAME-->` and `<!--/f-->` (the docs test
+/// checks each marked figure against its command; other tests compare the bare text).
+#[allow(dead_code)]
+pub fn without_figure_marks(text: &str) -> String {
+    let mut out = String::new();
+    let mut rest = text;
+    loop {
+        let next = [rest.find("<!--f "), rest.find("<!--/f-->")]
+            .into_iter()
+            .flatten()
+            .min();
+        let Some(i) = next else { break };
+        out.push_str(&rest[..i]);
+        match rest[i..].find("-->") {
+            Some(j) => rest = &rest[i + j + 3..],
+            None => {
+                rest = &rest[i..];
+                break;
+            }
+        }
+    }
+    out.push_str(rest);
+    out
+}
